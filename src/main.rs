@@ -1,6 +1,7 @@
 //! `hydroelastic`: hydroelastic analysis of ships and floating structures — dry modes
 //! of the hull girder, forced-oscillation WCSPH radiation runs and coupled runs.
 
+mod builtin;
 mod case;
 mod commands;
 mod dry_modes;
@@ -101,6 +102,25 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// A two-way coupled run: the body moves through its modal equations in response
+    /// to the fluid (free decay, released offsets, harmonic generalised forces).
+    Couple {
+        /// Case file with [hull], [fluid], [coupled] (and [beam], [modes] unless a
+        /// section run).
+        case: PathBuf,
+        /// Output folder [out/<case name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Continue from the checkpoint in the output folder.
+        #[arg(long)]
+        resume: bool,
+        /// No progress display.
+        #[arg(long)]
+        quiet: bool,
+        /// Worker threads [all cores].
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// Prints the derived run parameters of every job of a case and refuses an
     /// inconsistent one.
     Check {
@@ -148,6 +168,22 @@ enum Validation {
         #[arg(long)]
         quiet: bool,
     },
+    /// Quasi-2-D heaving rectangle B/T = 2: added mass, damping and radiated wave
+    /// against potential flow (shared/reference/README.md §4).
+    HeaveRectangle {
+        /// Particle spacing [the case's, 0.1 m = T/10].
+        #[arg(long)]
+        dx: Option<f64>,
+        /// Non-dimensional frequencies ω' = ω √(B/2g).
+        #[arg(long, value_delimiter = ',', default_values_t = [0.6, 0.8, 1.0])]
+        omega: Vec<f64>,
+        /// Output folder (jobs already finished there are not rerun).
+        #[arg(long, default_value = "out/heave-rectangle")]
+        out: PathBuf,
+        /// No progress display.
+        #[arg(long)]
+        quiet: bool,
+    },
 }
 
 #[derive(Subcommand)]
@@ -179,7 +215,6 @@ fn set_threads(threads: Option<usize>) -> anyhow::Result<()> {
 }
 
 /// The built-in default case of `hydroelastic sweep`.
-const DEFAULT_CASE: &str = include_str!("../cases/default.toml");
 
 fn default_out(case: &Case) -> PathBuf {
     PathBuf::from("out").join(case.stem())
@@ -229,16 +264,27 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             if jobs == 0 {
                 anyhow::bail!("--jobs must be at least 1");
             }
-            let loaded = match &case {
+            let mut loaded = match &case {
                 Some(p) => Case::load(p)?,
-                None => {
-                    let mut c = Case::parse(DEFAULT_CASE)?;
-                    c.path = Some(PathBuf::from("default.toml"));
-                    c
-                }
+                None => builtin::parse(builtin::DEFAULT_CASE, "default.toml")?,
             };
             let out = out.unwrap_or_else(|| default_out(&loaded));
+            if case.is_none() {
+                builtin::attach_reference(&mut loaded, &out)?;
+            }
             commands::radiation::sweep(&loaded, case.as_deref(), &out, jobs, quiet)?;
+        }
+        Command::Couple {
+            case,
+            out,
+            resume,
+            quiet,
+            threads,
+        } => {
+            set_threads(threads)?;
+            let case = Case::load(&case)?;
+            let out = out.unwrap_or_else(|| default_out(&case));
+            commands::coupled::run(&case, &out, resume, quiet)?;
         }
         Command::Check { case } => {
             let case = Case::load(&case)?;
@@ -268,6 +314,14 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     anyhow::bail!("--resolution must be at least 4 particles across the column");
                 }
                 commands::validate::dam_break(resolution, three_d, quiet)?;
+            }
+            Validation::HeaveRectangle {
+                dx,
+                omega,
+                out,
+                quiet,
+            } => {
+                commands::validate::heave_rectangle(dx, &omega, &out, quiet)?;
             }
         },
         Command::Bench {

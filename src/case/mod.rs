@@ -68,6 +68,9 @@ pub struct Case {
     pub surface_gauges: Vec<fluid_sph::probes::SurfaceGauge>,
     /// `[radiation]`: the forced-oscillation sweep, with `[radiation.tank]`.
     pub radiation: Option<coupling::RadiationSpec>,
+    /// `[coupled]`: a two-way coupled run, with `[coupled.tank]` and
+    /// `[coupled.modes.<name>]`.
+    pub coupled: Option<coupling::CoupledSpec>,
     /// `[reference]`: coefficients to overlay on the plots.
     pub reference: Option<ReferenceSpec>,
     /// Where the file was read from (for messages and default output folders).

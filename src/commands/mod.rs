@@ -1,6 +1,7 @@
 //! One module per subcommand of the `hydroelastic` binary.
 
 pub mod bench;
+pub mod coupled;
 pub mod modes;
 pub mod radiation;
 pub mod simulate;

@@ -52,7 +52,7 @@ pub struct JobReport {
     pub wall_seconds: f64,
 }
 
-fn job_dir(out: &Path, job: &Job) -> PathBuf {
+pub(crate) fn job_dir(out: &Path, job: &Job) -> PathBuf {
     out.join(job.folder())
 }
 

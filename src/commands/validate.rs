@@ -136,3 +136,140 @@ pub fn dam_break(resolution: usize, three_d: bool, quiet: bool) -> Result<()> {
     );
     Ok(())
 }
+
+/// What the heaving-rectangle validation measured at one frequency.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeaveCheck {
+    /// ω' = ω √(B/2g).
+    pub omega_prime: f64,
+    /// a' from the force.
+    pub added_mass: f64,
+    /// b' from the force.
+    pub damping: f64,
+    /// ζ/η at the nearest wave probe.
+    pub wave_ratio: f64,
+    /// b' from the radiated wave at the nearest probe.
+    pub damping_from_waves: f64,
+    /// The potential-flow values.
+    pub reference: coupling::reference::SectionHeave,
+}
+
+impl HeaveCheck {
+    /// Relative errors (a', b', b'_waves against b'_force).
+    pub fn errors(&self) -> (f64, f64, f64) {
+        let r = &self.reference;
+        (
+            self.added_mass / r.added_mass - 1.0,
+            self.damping / r.damping - 1.0,
+            self.damping_from_waves / self.damping - 1.0,
+        )
+    }
+}
+
+/// The quasi-2-D heaving rectangle B/T = 2 (`cases/heave-rectangle.toml`, or the
+/// built-in copy) at the given ω', optionally at another spacing, against potential
+/// flow: a' and b' within `tolerance` (the issue: 10 %), and the damping implied by
+/// the radiated wave within `wave_tolerance` (15 %) of the force's. Errs, after
+/// printing the table, when a criterion is missed.
+pub fn heave_rectangle(
+    dx: Option<f64>,
+    omega_primes: &[f64],
+    out: &std::path::Path,
+    quiet: bool,
+) -> Result<Vec<HeaveCheck>> {
+    use coupling::reference::{heave_rectangle_at, section_scales};
+    let mut case =
+        crate::builtin::parse(crate::builtin::HEAVE_RECTANGLE_CASE, "heave-rectangle.toml")?;
+    let hull = case.hull()?.clone();
+    let water = case.water()?.clone();
+    let (sw, sa, sb) = section_scales(hull.breadth, hull.draft, water.density, water.gravity);
+    for &w in omega_primes {
+        if heave_rectangle_at(w).is_none() {
+            anyhow::bail!("--omega {w}: the reference table covers ω' = 0.3 … 1.2");
+        }
+    }
+    if let Some(dx) = dx {
+        if !(dx.is_finite() && dx > 0.0 && dx <= 0.5 * hull.draft) {
+            anyhow::bail!("--dx {dx}: must be positive and at most half the draft (0.5 m)");
+        }
+        case.fluid
+            .as_mut()
+            .expect("the built-in case has [fluid]")
+            .dx = dx;
+    }
+    let rad = case
+        .radiation
+        .as_mut()
+        .expect("the built-in case has [radiation]");
+    rad.frequencies = omega_primes.iter().map(|w| w / sw).collect();
+    crate::builtin::attach_reference(&mut case, out)?;
+    let dx = case.fluid()?.dx;
+    println!(
+        "Heaving rectangle B/T = 2 (B = {} m, T = {} m), dx = {dx} m, periodic slab; potential flow: shared/reference/README.md §4",
+        hull.breadth, hull.draft
+    );
+    let rows = crate::commands::radiation::sweep(&case, None, out, 1, quiet)?;
+    let rc = crate::radiation_case::RadiationCase::from_case(&case)?;
+    let mut checks = Vec::new();
+    for (job, &wp) in rc.jobs().iter().zip(omega_primes) {
+        let p = crate::commands::radiation::job_dir(out, job).join("result.json");
+        let report: crate::commands::radiation::JobReport =
+            serde_json::from_str(&std::fs::read_to_string(&p)?)?;
+        let c = rows
+            .iter()
+            .find(|c| (c.omega - job.omega).abs() < 1e-9)
+            .expect("the sweep returns every job");
+        let wave = report.waves.first();
+        checks.push(HeaveCheck {
+            omega_prime: wp,
+            added_mass: c.added_mass * sa,
+            damping: c.damping * sb,
+            wave_ratio: wave.map_or(f64::NAN, |w| w.amplitude_ratio),
+            damping_from_waves: wave
+                .and_then(|w| w.damping_from_waves)
+                .map_or(f64::NAN, |b| b * sb),
+            reference: heave_rectangle_at(wp).expect("checked above"),
+        });
+    }
+    println!(
+        "{:>5} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>9} {:>7}",
+        "ω'", "a'", "ref", "err", "b'", "ref", "err", "ζ/η", "ref", "b'_waves", "vs b'"
+    );
+    let mut failures = Vec::new();
+    for h in &checks {
+        let (ea, eb, ew) = h.errors();
+        println!(
+            "{:>5.2} {:>7.3} {:>7.3} {:>+6.1}% {:>7.3} {:>7.3} {:>+6.1}% {:>7.3} {:>7.3} {:>9.3} {:>+6.1}%",
+            h.omega_prime,
+            h.added_mass,
+            h.reference.added_mass,
+            100.0 * ea,
+            h.damping,
+            h.reference.damping,
+            100.0 * eb,
+            h.wave_ratio,
+            h.reference.wave_ratio,
+            h.damping_from_waves,
+            100.0 * ew
+        );
+        for (what, e, tol) in [
+            ("a'", ea, 0.10),
+            ("b'", eb, 0.10),
+            ("b'_waves/b'", ew, 0.15),
+        ] {
+            if !(e.abs() <= tol) {
+                failures.push(format!(
+                    "{what} at ω' = {} off by {:+.1}% (criterion {:.0}%)",
+                    h.omega_prime,
+                    100.0 * e,
+                    100.0 * tol
+                ));
+            }
+        }
+    }
+    if !failures.is_empty() {
+        anyhow::bail!("heave-rectangle validation: {}", failures.join("; "));
+    }
+    println!("all criteria met (a', b' within 10 %, wave damping within 15 % of the force's)");
+    Ok(checks)
+}

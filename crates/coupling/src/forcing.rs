@@ -1,6 +1,7 @@
 //! Prescribed harmonic motion of one generalised coordinate (§2.5, eq. 17):
-//! q(t) = q_a r(t) sin ωt with a smooth ramp r(t) = ½(1 − cos(π t/T_r)) over the
-//! first T_r, and q̇ its exact derivative, so body positions follow the motion exactly.
+//! q(t) = q_a r(τ) sin ωτ with τ = t − t_s, a smooth ramp r(τ) = ½(1 − cos(π τ/T_r))
+//! over the first T_r, and q̇ its exact derivative, so body positions follow the motion
+//! exactly. Before t_s the body is held at rest while the fluid settles around it.
 
 use fluid_sph::{BodyDriver, Kinematics};
 
@@ -13,6 +14,8 @@ pub struct ForcedMotion {
     pub omega: f64,
     /// Ramp duration T_r (s); 0 for none.
     pub ramp: f64,
+    /// Start of the motion t_s (s): the body is at rest before it.
+    pub start: f64,
 }
 
 impl ForcedMotion {
@@ -30,6 +33,10 @@ impl ForcedMotion {
 
     /// q(t) and q̇(t).
     pub fn at(&self, t: f64) -> (f64, f64) {
+        let t = t - self.start;
+        if t <= 0.0 {
+            return (0.0, 0.0);
+        }
         let (r, dr) = self.ramp_at(t);
         let (s, c) = (self.omega * t).sin_cos();
         (
@@ -69,6 +76,7 @@ mod tests {
             amplitude: 0.2,
             omega: 1.7,
             ramp: 7.0,
+            start: 0.0,
         };
         for t in [0.0, 0.3, 3.5, 6.99, 7.01, 12.0] {
             let h = 1e-6;
@@ -78,5 +86,25 @@ mod tests {
         assert_eq!(m.at(0.0), (0.0, 0.0));
         let late = m.at(20.0);
         assert!((late.0 - 0.2 * (1.7f64 * 20.0).sin()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_body_rests_until_the_start_and_then_moves_as_if_started_at_zero() {
+        let m = ForcedMotion {
+            amplitude: 0.5,
+            omega: 2.0,
+            ramp: 3.0,
+            start: 4.0,
+        };
+        let m0 = ForcedMotion { start: 0.0, ..m };
+        assert_eq!(m.at(1.0), (0.0, 0.0));
+        assert_eq!(m.at(4.0), (0.0, 0.0));
+        for t in [4.5, 6.0, 9.0] {
+            let (a, b) = (m.at(t), m0.at(t - 4.0));
+            assert!(
+                (a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12,
+                "t = {t}"
+            );
+        }
     }
 }

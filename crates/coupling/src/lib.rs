@@ -6,16 +6,21 @@
 // Index loops over small fixed-size arrays read like the formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
+pub mod coupled;
 pub mod dispersion;
 pub mod forcing;
 pub mod fourier;
 pub mod geometry;
+pub mod modal;
 pub mod radiation;
+pub mod reference;
 pub mod table;
 pub mod wamit;
 
+pub use coupled::{CoupledSpec, ModeSettings};
 pub use forcing::ForcedMotion;
 pub use geometry::{BoxHull, TankDesign, TankLayout};
+pub use modal::{HarmonicForce, ModalDof, ModalStructure};
 pub use radiation::{ForceHistory, Job, JobResult, RadiationRun, RadiationSpec};
 pub use table::Coefficient;
 

@@ -62,6 +62,11 @@ pub struct RadiationSpec {
     /// Periods discarded after the ramp before the analysis window [1].
     #[serde(default = "d_transient")]
     pub transient_periods: f64,
+    /// Whole periods the body is held at rest before the motion starts, so the fluid
+    /// settles around it; the static force is then the mean over the last settling
+    /// period [0: the force at t = 0].
+    #[serde(default)]
+    pub settle_periods: f64,
     /// Total simulated periods; if absent the run lasts until reflected waves return
     /// (and at least ramp + transient + 4 periods).
     #[serde(default)]
@@ -160,6 +165,15 @@ impl RadiationSpec {
                 format!("must be ≥ 0 (got {})", self.transient_periods),
             ));
         }
+        if !(self.settle_periods.is_finite()
+            && self.settle_periods >= 0.0
+            && self.settle_periods.fract() == 0.0)
+        {
+            return Err(CouplingError::invalid(
+                "radiation.settle_periods",
+                format!("must be a whole number ≥ 0 (got {})", self.settle_periods),
+            ));
+        }
         if let Some(p) = self.periods
             && !(p.is_finite() && p > self.ramp_periods + self.transient_periods + 1.0)
         {
@@ -245,6 +259,7 @@ impl RadiationSpec {
             periods: self.periods,
             ramp_periods: self.ramp_periods,
             transient_periods: self.transient_periods,
+            settle_periods: self.settle_periods,
             tank: design,
         }
     }
@@ -267,6 +282,9 @@ pub struct Job {
     pub ramp_periods: f64,
     /// Transient discarded after the ramp (periods).
     pub transient_periods: f64,
+    /// Settling at rest before the motion starts (whole periods).
+    #[serde(default)]
+    pub settle_periods: f64,
     /// The tank for this frequency.
     pub tank: TankDesign,
 }
@@ -358,15 +376,18 @@ impl RadiationRun {
                 CouplingError::invalid("radiation.modes", format!("unknown mode `{}`", job.mode))
             })?;
         let period = job.period();
+        // a whole number of periods, so sin ω(t − t_s) = sin ωt in the analysis
+        let settle = job.settle_periods.round() * period;
         let ramp = job.ramp_periods * period;
-        let start = ramp + job.transient_periods * period;
+        let start = settle + ramp + job.transient_periods * period;
         let cg = group_velocity(job.omega, layout.depth, g);
-        let reflection_time = 2.0 * (layout.wave_zone + layout.damping_zone) / cg;
-        let duration = match (job.duration, job.periods) {
-            (Some(d), _) => d,
-            (None, Some(p)) => p * period,
-            (None, None) => reflection_time.max(start + 4.0 * period),
-        };
+        let reflection_time = settle + 2.0 * (layout.wave_zone + layout.damping_zone) / cg;
+        let duration = settle
+            + match (job.duration, job.periods) {
+                (Some(d), _) => d,
+                (None, Some(p)) => p * period,
+                (None, None) => (reflection_time - settle).max(start - settle + 4.0 * period),
+            };
         let end = duration.min(reflection_time);
         // hydrostatic restoring of the effective waterplane (lengths on the lattice);
         // the section case is per metre of length
@@ -393,6 +414,7 @@ impl RadiationRun {
                 amplitude: job.amplitude,
                 omega: job.omega,
                 ramp,
+                start: settle,
             },
             force_modes: modes.iter().map(|m| m.name.clone()).collect(),
             restoring: (0..modes.len()).map(|s| c[(s, r)]).collect(),
@@ -426,15 +448,34 @@ impl RadiationRun {
             .collect()
     }
 
-    /// The radiation force: F_s − F_s(0) + C_sr q_r(t), removing the buoyancy at rest
-    /// (as the fluid gave it at t = 0) and the hydrostatic restoring force.
+    /// The static force at rest: the mean over the last settling period, or the force
+    /// at t = 0 without settling.
+    pub fn static_force(&self, t: &[f64], f: &[f64]) -> f64 {
+        let t_s = self.motion.start;
+        let period = self.job.period();
+        if t_s >= period {
+            let (sum, n) = t
+                .iter()
+                .zip(f)
+                .filter(|(ti, _)| **ti > t_s - period && **ti <= t_s)
+                .fold((0.0, 0usize), |(s, n), (_, fi)| (s + fi, n + 1));
+            if n > 0 {
+                return sum / n as f64;
+            }
+        }
+        f.first().copied().unwrap_or(0.0)
+    }
+
+    /// The radiation force: F_s − F_s,static + C_sr q_r(t), removing the buoyancy at
+    /// rest (as the fluid gave it, see [`Self::static_force`]) and the hydrostatic
+    /// restoring force.
     pub fn dynamic_forces(&self, history: &ForceHistory) -> Vec<Vec<f64>> {
         history
             .forces
             .iter()
             .zip(&self.restoring)
             .map(|(f, c)| {
-                let f0 = f.first().copied().unwrap_or(0.0);
+                let f0 = self.static_force(&history.t, f);
                 f.iter()
                     .zip(&history.q)
                     .map(|(fi, q)| fi - f0 + c * q)

@@ -54,7 +54,10 @@ pub fn read_csv(path: &Path) -> Result<Vec<Coefficient>, CouplingError> {
         #[serde(default)]
         damping_spread: Option<f64>,
     }
-    let mut r = csv::Reader::from_path(path)
+    // lines starting with # are comments (the source of the reference values)
+    let mut r = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(path)
         .map_err(|e| CouplingError::Io(format!("{}: {e}", path.display())))?;
     r.deserialize::<Row>()
         .enumerate()

@@ -23,6 +23,7 @@ fn recovers_added_mass_and_damping_from_a_synthetic_force() {
         amplitude: qa,
         omega,
         ramp: 0.0,
+        start: 0.0,
     };
     let period = 2.0 * std::f64::consts::PI / omega;
     // unevenly spaced samples, as a variable time step gives
@@ -114,6 +115,7 @@ fn synthetic_run(omega: f64, qa: f64, c: f64) -> RadiationRun {
         periods: None,
         ramp_periods: 0.0,
         transient_periods: 1.0,
+        settle_periods: 0.0,
         tank: design,
     };
     let modes = [modes::Mode::heave(120.0)];

@@ -107,6 +107,24 @@ impl Particles {
         apply(&mut self.ghost, order);
     }
 
+    /// Keeps the particles for which `keep(i)` holds, in order, and numbers their
+    /// identities afresh (a set being built, e.g. a tank emptied of its fluid).
+    pub fn retain(&mut self, keep: impl Fn(usize) -> bool) {
+        let order: Vec<usize> = (0..self.len()).filter(|&i| keep(i)).collect();
+        fn apply<T: Copy>(v: &mut Vec<T>, order: &[usize]) {
+            let new: Vec<T> = order.iter().map(|&o| v[o]).collect();
+            *v = new;
+        }
+        apply(&mut self.pos, &order);
+        apply(&mut self.vel, &order);
+        apply(&mut self.rho, &order);
+        apply(&mut self.mass, &order);
+        apply(&mut self.kind, &order);
+        apply(&mut self.body, &order);
+        apply(&mut self.ghost, &order);
+        self.id = (0..order.len() as u32).collect();
+    }
+
     /// The permutation that sorts the particles by `id` (back to build order).
     pub fn id_order(&self) -> Vec<u32> {
         let mut o: Vec<u32> = (0..self.len() as u32).collect();

@@ -138,7 +138,8 @@ impl Simulation {
         }
         setup.body.validate()?;
         let parts = setup.particles;
-        if parts.count(Kind::Fluid) == 0 {
+        // a body alone (a structure in vacuum) is allowed; walls alone are not
+        if parts.count(Kind::Fluid) == 0 && parts.count(Kind::Body) == 0 {
             return Err(SphError::invalid(
                 "particles",
                 "the case has no fluid particles",
@@ -335,6 +336,12 @@ impl Simulation {
             (h / fmax).sqrt()
         } else {
             f64::MAX
+        };
+        // without fluid (vacuum) the acoustic limit of eq. 14 at rest, h/c₀
+        let cv = if cv == f64::MAX {
+            h / self.constants.eos.c0
+        } else {
+            cv
         };
         self.scheme.cfl * dt_f.min(cv)
     }

@@ -1,0 +1,259 @@
+//! `[coupled]`: a two-way coupled run, the body moving in response to the fluid
+//! through its modal equations (see [`crate::modal`]).
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::modal::HarmonicForce;
+use crate::{CouplingError, TankDesign};
+
+/// Settings of one integrated mode, `[coupled.modes.<name>]`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModeSettings {
+    /// Released initial value q(0) [0].
+    #[serde(default)]
+    pub initial_q: f64,
+    /// Initial velocity q̇(0) [0].
+    #[serde(default)]
+    pub initial_qdot: f64,
+    /// Structural damping ratio ζ (c = 2 ζ √(k m)) [0].
+    #[serde(default)]
+    pub damping_ratio: f64,
+    /// Hold the mode at q(0) instead of integrating it [false].
+    #[serde(default)]
+    pub held: bool,
+    /// Added-mass estimate for the partitioned scheme's stabilisation [0].
+    #[serde(default)]
+    pub added_mass_estimate: f64,
+    /// A harmonic generalised force.
+    #[serde(default)]
+    pub forcing: Option<HarmonicForce>,
+}
+
+/// `[coupled]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CoupledSpec {
+    /// The integrated modes, by name; the case's other modes are left out.
+    pub modes: BTreeMap<String, ModeSettings>,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// The frequency (rad/s) whose wavelength sizes the tank's wave and damping zones
+    /// (e.g. near the expected wet natural frequency).
+    pub design_omega: f64,
+    /// A quasi-2-D section run (heave only), with this many periodic layers.
+    #[serde(default)]
+    pub section_layers: Option<usize>,
+    /// Mass per metre of a section run (kg/m); required with `section_layers`.
+    #[serde(default)]
+    pub section_mass: Option<f64>,
+    /// Remove the fluid: the modes oscillate at their dry frequencies (a check).
+    #[serde(default)]
+    pub vacuum: bool,
+    /// ParaView output interval (s).
+    #[serde(default)]
+    pub vtk_interval: Option<f64>,
+    /// Checkpoint interval (s) [duration / 10].
+    #[serde(default)]
+    pub checkpoint_interval: Option<f64>,
+    /// `[coupled.tank]`.
+    pub tank: TankDesign,
+}
+
+impl CoupledSpec {
+    /// Checks the settings against the case's mode names.
+    pub fn validate(&self, mode_names: &[String]) -> Result<(), CouplingError> {
+        if self.modes.is_empty() {
+            return Err(CouplingError::invalid(
+                "coupled.modes",
+                "lists no mode to integrate",
+            ));
+        }
+        for (name, m) in &self.modes {
+            if !mode_names.contains(name) {
+                return Err(CouplingError::invalid(
+                    format!("coupled.modes.{name}"),
+                    format!(
+                        "is not a mode of this case (modes: {})",
+                        mode_names.join(", ")
+                    ),
+                ));
+            }
+            for (k, v) in [("initial_q", m.initial_q), ("initial_qdot", m.initial_qdot)] {
+                if !v.is_finite() {
+                    return Err(CouplingError::invalid(
+                        format!("coupled.modes.{name}.{k}"),
+                        "must be finite",
+                    ));
+                }
+            }
+            if !(m.damping_ratio.is_finite() && m.damping_ratio >= 0.0) {
+                return Err(CouplingError::invalid(
+                    format!("coupled.modes.{name}.damping_ratio"),
+                    format!("must be ≥ 0 (got {})", m.damping_ratio),
+                ));
+            }
+            if let Some(f) = m.forcing
+                && !(f.amplitude.is_finite() && f.omega.is_finite() && f.omega > 0.0)
+            {
+                return Err(CouplingError::invalid(
+                    format!("coupled.modes.{name}.forcing"),
+                    "needs a finite amplitude and a positive omega",
+                ));
+            }
+        }
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return Err(CouplingError::invalid(
+                "coupled.duration",
+                format!("must be positive (got {})", self.duration),
+            ));
+        }
+        if !(self.design_omega.is_finite() && self.design_omega > 0.0) {
+            return Err(CouplingError::invalid(
+                "coupled.design_omega",
+                format!("must be positive (got {})", self.design_omega),
+            ));
+        }
+        match (self.section_layers, self.section_mass) {
+            (Some(_), None) => {
+                return Err(CouplingError::invalid(
+                    "coupled.section_mass",
+                    "a section run (coupled.section_layers) needs its mass per metre (kg/m)",
+                ));
+            }
+            (Some(n), Some(m)) => {
+                if !(1..=16).contains(&n) {
+                    return Err(CouplingError::invalid(
+                        "coupled.section_layers",
+                        format!("must be between 1 and 16 (got {n})"),
+                    ));
+                }
+                if !(m.is_finite() && m > 0.0) {
+                    return Err(CouplingError::invalid(
+                        "coupled.section_mass",
+                        format!("must be positive (got {m})"),
+                    ));
+                }
+                if self.modes.keys().any(|k| k != "heave") {
+                    return Err(CouplingError::invalid(
+                        "coupled.modes",
+                        "a section run integrates heave only",
+                    ));
+                }
+            }
+            (None, Some(_)) => {
+                return Err(CouplingError::invalid(
+                    "coupled.section_mass",
+                    "is only for section runs (set coupled.section_layers)",
+                ));
+            }
+            (None, None) => {}
+        }
+        for (k, v) in [
+            ("coupled.vtk_interval", self.vtk_interval),
+            ("coupled.checkpoint_interval", self.checkpoint_interval),
+        ] {
+            if let Some(v) = v
+                && !(v.is_finite() && v > 0.0)
+            {
+                return Err(CouplingError::invalid(
+                    k,
+                    format!("must be a positive time in seconds (got {v})"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Period and logarithmic decrement of a decaying oscillation about its final mean,
+/// from the successive maxima of q(t) − mean (needs at least two maxima).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Decay {
+    /// Mean time between maxima (s).
+    pub period: f64,
+    /// Mean ln(x_k / x_{k+1}) over successive maxima.
+    pub log_decrement: f64,
+    /// Maxima used.
+    pub peaks: usize,
+    /// The mean removed.
+    pub mean: f64,
+}
+
+/// Analyses a free decay: the mean is taken over the last `tail` of the record, the
+/// peaks are parabola-refined maxima of q − mean above `floor` × the first peak.
+pub fn decay(t: &[f64], q: &[f64], tail: f64, floor: f64) -> Option<Decay> {
+    let n = t.len();
+    if n < 5 {
+        return None;
+    }
+    let t_end = t[n - 1];
+    let tail_start = t_end - tail;
+    let (s, c) = t
+        .iter()
+        .zip(q)
+        .filter(|(ti, _)| **ti >= tail_start)
+        .fold((0.0, 0usize), |(s, c), (_, qi)| (s + qi, c + 1));
+    let mean = if c > 0 { s / c as f64 } else { 0.0 };
+    let mut peaks: Vec<(f64, f64)> = Vec::new();
+    for i in 1..n - 1 {
+        let (a, b, d) = (q[i - 1] - mean, q[i] - mean, q[i + 1] - mean);
+        if b > 0.0 && b >= a && b > d {
+            // parabola through the three samples (uniform spacing assumed locally)
+            let den = a - 2.0 * b + d;
+            let off = if den.abs() > 0.0 {
+                0.5 * (a - d) / den
+            } else {
+                0.0
+            };
+            let h = 0.5 * (t[i + 1] - t[i - 1]);
+            peaks.push((t[i] + off * h, b - 0.25 * (a - d) * off));
+        }
+    }
+    let first = peaks.first()?.1;
+    let peaks: Vec<(f64, f64)> = peaks
+        .into_iter()
+        .take_while(|p| p.1 > floor * first)
+        .collect();
+    if peaks.len() < 2 {
+        return None;
+    }
+    let k = peaks.len() - 1;
+    let period = (peaks[k].0 - peaks[0].0) / k as f64;
+    let log_decrement = (peaks[0].1 / peaks[k].1).ln() / k as f64;
+    Some(Decay {
+        period,
+        log_decrement,
+        peaks: peaks.len(),
+        mean,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decay_recovers_period_and_decrement_of_a_damped_oscillation() {
+        let (wd, zeta, mean) = (2.3, 0.08, -0.02);
+        let wn = wd / (1.0f64 - zeta * zeta).sqrt();
+        let t: Vec<f64> = (0..40_000).map(|i| i as f64 * 1e-3).collect();
+        let q: Vec<f64> = t
+            .iter()
+            .map(|&t| mean + 0.1 * (-zeta * wn * t).exp() * (wd * t).cos())
+            .collect();
+        let d = decay(&t, &q, 5.0, 0.02).unwrap();
+        let expect_delta = 2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt();
+        assert!((d.period / (2.0 * std::f64::consts::PI / wd) - 1.0).abs() < 1e-4);
+        assert!(
+            (d.log_decrement / expect_delta - 1.0).abs() < 5e-3,
+            "{} vs {expect_delta}, {} peaks, mean {}",
+            d.log_decrement,
+            d.peaks,
+            d.mean
+        );
+        assert!((d.mean - mean).abs() < 1e-3);
+    }
+}

@@ -1,0 +1,400 @@
+//! `hydroelastic couple <case>`: a two-way coupled run. The body floats in the case's
+//! tank and moves through its modal equations (coupling::modal); the run writes
+//! `coupled.csv` (t, q_r, q̇_r, F_r per mode, structural energy and the work done),
+//! a plot of q_r(t), checkpoints, and `summary.json` with the period and logarithmic
+//! decrement of each free mode.
+
+use std::cell::RefCell;
+use std::path::Path;
+use std::rc::Rc;
+
+use anyhow::{Context, Result, bail};
+use serde::{Deserialize, Serialize};
+
+use crate::case::Case;
+use crate::dry_modes::analyse;
+use crate::plot::{Chart, Series, Style, write_chart};
+use crate::runner::{RunPlan, Runner, SavedDriver};
+use coupling::coupled::{Decay, decay};
+use coupling::modal::Work;
+use coupling::{BoxHull, CoupledSpec, ModalDof, ModalStructure, TankLayout};
+use fluid_sph::{BodyDriver, Kind, Kinematics, Simulation};
+use modes::Mode;
+
+/// The structure shared between the solver (as its body driver) and the run's
+/// output callback, which reads its state and its failure flag.
+struct SharedStructure(Rc<RefCell<ModalStructure>>);
+
+impl BodyDriver for SharedStructure {
+    fn start(&mut self, t: f64) -> Kinematics {
+        self.0.borrow_mut().start(t)
+    }
+    fn half_step(&mut self, t: f64, dt: f64, forces: &[f64]) -> Kinematics {
+        self.0.borrow_mut().half_step(t, dt, forces)
+    }
+    fn full_step(&mut self, t: f64, dt: f64, forces: &[f64]) -> Kinematics {
+        self.0.borrow_mut().full_step(t, dt, forces)
+    }
+}
+
+#[derive(Serialize, Deserialize)]
+struct SavedState {
+    q: Vec<f64>,
+    qdot: Vec<f64>,
+    accel: Vec<f64>,
+    work: Work,
+}
+
+impl SavedDriver for SharedStructure {
+    fn save(&self) -> Vec<u8> {
+        let (q, qdot, accel, work) = self.0.borrow().state();
+        serde_json::to_vec(&SavedState {
+            q,
+            qdot,
+            accel,
+            work,
+        })
+        .expect("the state serialises")
+    }
+    fn load(&mut self, state: &[u8]) -> Result<()> {
+        let s: SavedState = serde_json::from_slice(state).context("coupled state in checkpoint")?;
+        self.0.borrow_mut().set_state(s.q, s.qdot, s.accel, s.work);
+        Ok(())
+    }
+}
+
+/// One mode's result.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModeSummary {
+    /// Mode name.
+    pub name: String,
+    /// Generalised mass.
+    pub mass: f64,
+    /// Generalised stiffness.
+    pub stiffness: f64,
+    /// Dry natural frequency √(k/m) (rad/s), 0 for rigid modes.
+    pub dry_omega: f64,
+    /// Period and decrement of the free response, if it oscillated.
+    pub decay: Option<Decay>,
+    /// 2π / measured period.
+    pub measured_omega: Option<f64>,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct CoupledSummary {
+    /// Per mode.
+    pub modes: Vec<ModeSummary>,
+    /// Weight of the structure (N, whole body or per metre for a section).
+    pub weight: f64,
+    /// Buoyancy at the draft on the particle lattice (N).
+    pub buoyancy: f64,
+    /// Structural energy at the end minus at the start (J).
+    pub energy_change: f64,
+    /// Work by fluid, gravity and external forces, less structural damping (J).
+    pub work_balance: f64,
+    /// Particles, steps.
+    pub particles: usize,
+    /// Steps.
+    pub steps: u64,
+}
+
+/// Builds the structure's coordinates and the tank, and runs the case into `out`.
+pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<CoupledSummary> {
+    let spec: CoupledSpec = case.coupled.clone().context(
+        "the case has no [coupled] table (modes, duration, design_omega, [coupled.tank])",
+    )?;
+    let h = case.hull()?;
+    let water = case.water()?;
+    let mut scheme = case.fluid()?.clone();
+    scheme.density = water.density;
+    scheme.gravity = water.gravity;
+    scheme.validate().map_err(anyhow::Error::from)?;
+    let g = water.gravity;
+    let hull = BoxHull {
+        length: h.length,
+        breadth: h.breadth,
+        depth: h.depth,
+        draft: h.draft,
+    };
+    coupling::geometry::validate_design(&spec.tank, &hull).map_err(anyhow::Error::from)?;
+
+    // modes, generalised mass and stiffness, weight
+    struct Structural {
+        modes: Vec<Mode>,
+        mass: Vec<f64>,
+        stiffness: Vec<f64>,
+        weight: Vec<f64>,
+        total_weight: f64,
+    }
+    let (st, kinematics) = if let Some(m) = spec.section_mass {
+        spec.validate(&["heave".to_string()])
+            .map_err(anyhow::Error::from)?;
+        (
+            Structural {
+                modes: vec![Mode::heave(1.0)],
+                mass: vec![m],
+                stiffness: vec![0.0],
+                weight: vec![-g * m],
+                total_weight: g * m,
+            },
+            modes::DisplacementModel::Vertical,
+        )
+    } else {
+        let cm = analyse(case)?;
+        let all = cm.driving_modes().to_vec();
+        let names: Vec<String> = all.iter().map(|m| m.name.clone()).collect();
+        spec.validate(&names).map_err(anyhow::Error::from)?;
+        let rep = &cm.report;
+        let heave = names
+            .iter()
+            .position(|n| n == "heave")
+            .context("the beam model gives no heave mode")?;
+        let w_heave = all[heave].w(0.0);
+        let mut s = Structural {
+            modes: Vec::new(),
+            mass: Vec::new(),
+            stiffness: Vec::new(),
+            weight: Vec::new(),
+            total_weight: g * rep.total_mass,
+        };
+        for (r, m) in all.iter().enumerate() {
+            if !spec.modes.contains_key(&m.name) {
+                continue;
+            }
+            s.modes.push(m.clone());
+            s.mass.push(rep.generalised_mass_matrix[r][r]);
+            s.stiffness.push(rep.generalised_stiffness_matrix[r][r]);
+            // G_r = −g ∫ m(x) w_r dx = −g M_{r,heave} / w_heave
+            s.weight
+                .push(-g * rep.generalised_mass_matrix[r][heave] / w_heave);
+        }
+        (s, case.modes()?.displacement_model())
+    };
+    let layout = match spec.section_layers {
+        Some(n) => TankLayout::section(&hull, &spec.tank, spec.design_omega, g, scheme.dx, n),
+        None => TankLayout::barge(&hull, &spec.tank, spec.design_omega, g, scheme.dx),
+    }
+    .map_err(anyhow::Error::from)?;
+    let mut setup = layout
+        .build(&scheme, &st.modes, &st.modes, kinematics)
+        .map_err(anyhow::Error::from)?;
+    if spec.vacuum {
+        let kinds = setup.particles.kind.clone();
+        setup.particles.retain(|i| kinds[i] != Kind::Fluid);
+    }
+    // buoyancy of the effective (lattice) hull at its draft
+    let (wl, wb) = match spec.section_layers {
+        Some(_) => (1.0, 2.0 * layout.hull_hi[0]),
+        None => (
+            layout.hull_hi[0] - layout.hull_lo[0],
+            2.0 * layout.hull_hi[1],
+        ),
+    };
+    let buoyancy = water.density * g * wl * wb * layout.draft;
+    if !quiet && !spec.vacuum {
+        println!(
+            "weight {:.5e} N, buoyancy at the draft {:.5e} N ({:+.2}%): the body {}",
+            st.total_weight,
+            buoyancy,
+            100.0 * (st.total_weight / buoyancy - 1.0),
+            if (st.total_weight / buoyancy - 1.0).abs() < 0.01 {
+                "floats at its draft"
+            } else {
+                "will settle to another draft"
+            }
+        );
+    }
+    let dofs: Vec<ModalDof> = st
+        .modes
+        .iter()
+        .enumerate()
+        .map(|(r, m)| {
+            let s = &spec.modes[&m.name];
+            ModalDof {
+                name: m.name.clone(),
+                mass: st.mass[r],
+                stiffness: st.stiffness[r],
+                damping: ModalDof::damping_from_ratio(st.mass[r], st.stiffness[r], s.damping_ratio),
+                weight: if spec.vacuum { 0.0 } else { st.weight[r] },
+                added_mass_estimate: s.added_mass_estimate,
+                forcing: s.forcing,
+                held: s.held,
+                initial_q: s.initial_q,
+                initial_qdot: s.initial_qdot,
+            }
+        })
+        .collect();
+    let dofs_copy = dofs.clone();
+    let structure = Rc::new(RefCell::new(
+        ModalStructure::new(dofs, layout.symmetry_factor).map_err(anyhow::Error::from)?,
+    ));
+    let mut driver = SharedStructure(structure.clone());
+    let mut sim = Simulation::new(setup).map_err(anyhow::Error::from)?;
+    let names: Vec<String> = st.modes.iter().map(|m| m.name.clone()).collect();
+    let mut header = vec!["time".to_string()];
+    for n in &names {
+        header.extend([format!("q_{n}"), format!("qdot_{n}"), format!("F_{n}")]);
+    }
+    header.extend(
+        [
+            "energy",
+            "work_fluid",
+            "work_weight",
+            "work_external",
+            "work_damping",
+        ]
+        .map(String::from),
+    );
+    let plan = RunPlan {
+        end_time: spec.duration,
+        vtk_interval: spec.vtk_interval,
+        checkpoint_interval: Some(spec.checkpoint_interval.unwrap_or(spec.duration / 10.0)),
+        progress: !quiet,
+        label: format!("{} coupled", case.stem()),
+    };
+    let mut runner = Runner::new(
+        out,
+        plan,
+        &[("coupled.csv", header)],
+        &mut sim,
+        &mut driver,
+        resume,
+    )?;
+    // structural energy at t = 0 (also after a resume)
+    let e0: f64 = dofs_copy
+        .iter()
+        .map(|d| {
+            let v = if d.held { 0.0 } else { d.initial_qdot };
+            0.5 * d.mass * v * v + 0.5 * d.stiffness * d.initial_q * d.initial_q
+        })
+        .sum();
+    let n_particles = sim.particles().len();
+    if !quiet {
+        println!(
+            "{}: {n_particles} particles{}, modes {}, {} s",
+            case.stem(),
+            if spec.vacuum {
+                " (vacuum: no fluid)"
+            } else {
+                ""
+            },
+            names.join(", "),
+            spec.duration
+        );
+    }
+    let shared = structure.clone();
+    let result = runner.run(&mut sim, &mut driver, &mut |info, _sim, rec| {
+        let s = shared.borrow();
+        if let Some(msg) = s.failure() {
+            bail!("{msg}");
+        }
+        let k = s.kinematics();
+        let f = s.last_forces();
+        let mut row = vec![info.time + info.dt];
+        for r in 0..k.q.len() {
+            row.extend([k.q[r], k.qdot[r], f[r]]);
+        }
+        let w = s.work();
+        row.extend([s.energy(), w.fluid, w.weight, w.external, w.damping]);
+        rec.row(0, &row)
+    });
+    result?;
+    // analysis of the whole record
+    let table = read_numeric_csv(&out.join("coupled.csv"))?;
+    let t = &table[0];
+    let mut modes_out = Vec::new();
+    let mut chart_series = Vec::new();
+    for (r, d) in dofs_copy.iter().enumerate() {
+        let q = &table[1 + 3 * r];
+        let dec = if d.held {
+            None
+        } else {
+            decay(t, q, 0.2 * spec.duration, 0.05)
+        };
+        modes_out.push(ModeSummary {
+            name: d.name.clone(),
+            mass: d.mass,
+            stiffness: d.stiffness,
+            dry_omega: (d.stiffness / d.mass).sqrt(),
+            decay: dec,
+            measured_omega: dec.map(|x| 2.0 * std::f64::consts::PI / x.period),
+        });
+        chart_series.push(Series {
+            name: format!("q_{}", d.name),
+            points: t.iter().zip(q).map(|(a, b)| (*a, *b)).step_by(10).collect(),
+            style: Style::Line,
+        });
+    }
+    let last = |c: usize| table[c].last().copied().unwrap_or(0.0);
+    let nm = dofs_copy.len();
+    let energy_change = last(1 + 3 * nm) - e0;
+    let work_balance = last(2 + 3 * nm) + last(3 + 3 * nm) + last(4 + 3 * nm) - last(5 + 3 * nm);
+    let report = CoupledSummary {
+        modes: modes_out,
+        weight: st.total_weight,
+        buoyancy,
+        energy_change,
+        work_balance,
+        particles: n_particles,
+        steps: sim.steps(),
+    };
+    std::fs::create_dir_all(out.join("plots"))?;
+    write_chart(
+        &out.join("plots").join("q.png"),
+        &Chart {
+            title: format!("{}: generalised coordinates", case.stem()),
+            x_label: "t (s)".into(),
+            y_label: "q_r".into(),
+            series: chart_series,
+        },
+    )?;
+    std::fs::write(
+        out.join("summary.json"),
+        serde_json::to_string_pretty(&report)?,
+    )?;
+    if !quiet {
+        print_summary(&report);
+    }
+    Ok(report)
+}
+
+fn print_summary(r: &CoupledSummary) {
+    println!(
+        "{:<8} {:>12} {:>12} {:>10} {:>10} {:>10} {:>8}",
+        "mode", "m_r", "k_r", "ω_dry", "ω_meas", "T_meas", "log dec"
+    );
+    for m in &r.modes {
+        let (w, tp, ld) = match m.decay {
+            Some(d) => (
+                format!("{:.5}", 2.0 * std::f64::consts::PI / d.period),
+                format!("{:.4}", d.period),
+                format!("{:.4}", d.log_decrement),
+            ),
+            None => ("-".into(), "-".into(), "-".into()),
+        };
+        println!(
+            "{:<8} {:>12.4e} {:>12.4e} {:>10.5} {:>10} {:>10} {:>8}",
+            m.name, m.mass, m.stiffness, m.dry_omega, w, tp, ld
+        );
+    }
+    println!(
+        "energy: structural change {:.5e} J, work by fluid + gravity + forcing − damping {:.5e} J",
+        r.energy_change, r.work_balance
+    );
+}
+
+/// Columns of a numeric CSV with a header row.
+fn read_numeric_csv(path: &Path) -> Result<Vec<Vec<f64>>> {
+    let mut r =
+        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+    let n = r.headers()?.len();
+    let mut cols = vec![Vec::new(); n];
+    for rec in r.records() {
+        let rec = rec?;
+        for (k, v) in rec.iter().enumerate().take(n) {
+            cols[k].push(v.trim().parse::<f64>().unwrap_or(f64::NAN));
+        }
+    }
+    Ok(cols)
+}
