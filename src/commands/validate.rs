@@ -146,9 +146,9 @@ pub struct HeaveCheck {
     pub added_mass: f64,
     /// b' from the force.
     pub damping: f64,
-    /// ζ/η at the nearest wave probe.
+    /// ζ/η at the probe nearest one wavelength from the hull.
     pub wave_ratio: f64,
-    /// b' from the radiated wave at the nearest probe.
+    /// b' from the radiated wave at that probe.
     pub damping_from_waves: f64,
     /// The potential-flow values.
     pub reference: coupling::reference::SectionHeave,
@@ -219,7 +219,13 @@ pub fn heave_rectangle(
             .iter()
             .find(|c| (c.omega - job.omega).abs() < 1e-9)
             .expect("the sweep returns every job");
-        let wave = report.waves.first();
+        // the probe nearest one wavelength out (SPH waves lose amplitude with distance,
+        // and nearer the hull the local field adds to them)
+        let wave = report.waves.iter().min_by(|a, b| {
+            (a.wavelengths - 1.0)
+                .abs()
+                .total_cmp(&(b.wavelengths - 1.0).abs())
+        });
         checks.push(HeaveCheck {
             omega_prime: wp,
             added_mass: c.added_mass * sa,

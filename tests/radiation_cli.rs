@@ -1,0 +1,94 @@
+//! End-to-end tests of the main job: `hydroelastic sweep` on its built-in default (the
+//! coarse heaving rectangle) writes the coefficient table, the WAMIT export and plots,
+//! agrees with potential flow within the loose bounds of its resolution, and a second
+//! sweep does not repeat the finished job; `check` prints the derived parameters and
+//! refuses inconsistent cases naming the key.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hydroelastic-rad-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn ok(o: &Output) -> String {
+    assert!(
+        o.status.success(),
+        "{}\n{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
+    let out = temp_dir("default");
+    ok(&bin().args(["sweep", "--quiet", "--out"]).arg(&out).output().unwrap());
+    let csv = std::fs::read_to_string(out.join("coefficients.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread"
+    );
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(&row[..2], &["heave", "heave"]);
+    let a: f64 = row[3].parse().unwrap();
+    let b: f64 = row[4].parse().unwrap();
+    // potential flow at ω' = 0.8 (shared/reference/README.md §4): a' = 0.825, b' = 0.213
+    // with ρBT = 2000 kg/m and √(B/2g) = 0.3193 s
+    let (a_ref, b_ref) = (0.825 * 2000.0, 0.213 * 2000.0 / (2.0f64 / 19.62).sqrt());
+    // Loose bounds for 4 particles across the draft: the added mass within 50 %; the
+    // force-based damping is known to come out 3–3.5 times too high with the dynamic
+    // boundary condition (README, "Accuracy"), so it is only bounded to a factor 5;
+    // the damping from the radiated wave one wavelength out, within 30 %.
+    assert!((a / a_ref - 1.0).abs() < 0.5, "A = {a}, potential flow {a_ref}");
+    assert!(b > 0.0 && b < 5.0 * b_ref, "B = {b}, potential flow {b_ref}");
+    let report: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("heave-w2.5057/result.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(report["waves"][1]["wavelengths"].as_f64(), Some(1.0));
+    let bw = report["waves"][1]["damping_from_waves"].as_f64().unwrap();
+    assert!((bw / b_ref - 1.0).abs() < 0.3, "B from waves = {bw}, potential flow {b_ref}");
+    assert!(out.join("coefficients.1").exists());
+    assert!(out.join("plots/B_heave_heave.png").exists());
+    assert!(out.join("heave-w2.5057/forces.csv").exists());
+    // a second sweep reads the finished job back instead of running it
+    let second = ok(&bin().args(["sweep", "--out"]).arg(&out).output().unwrap());
+    assert!(second.contains("0 to run"), "{second}");
+    assert_eq!(std::fs::read_to_string(out.join("coefficients.csv")).unwrap(), csv);
+}
+
+#[test]
+fn check_prints_the_jobs_and_refuses_inconsistent_cases() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let s = ok(&bin().arg("check").arg(root.join("cases/barge-quick.toml")).output().unwrap());
+    for j in ["heave-w1.6000", "pitch-w1.8000", "2VB-w2.0000", "3VB-w1.6000"] {
+        assert!(s.contains(j), "{s}");
+    }
+    let base = std::fs::read_to_string(root.join("cases/barge-quick.toml")).unwrap();
+    let dir = temp_dir("check");
+    for (from, to, key) in [
+        ("frequencies = [1.6, 1.8, 2.0]", "frequencies = [1.6, -1.0]", "radiation.frequencies[1]"),
+        ("modes = [\"heave\", \"pitch\", \"2VB\", \"3VB\"]", "modes = [\"heave\", \"4VB\"]", "radiation.modes[1]"),
+        ("amplitude = 0.2 ", "amplitude = 9.0 ", "amplitude"),
+        ("depth = 15.0", "depth = 3.0", "depth"),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let case = dir.join("case.toml");
+        std::fs::write(&case, base.replace(from, to)).unwrap();
+        let o = bin().arg("check").arg(&case).output().unwrap();
+        assert!(!o.status.success(), "{to} accepted");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(key), "{to}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
