@@ -214,8 +214,6 @@ fn set_threads(threads: Option<usize>) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The built-in default case of `hydroelastic sweep`.
-
 fn default_out(case: &Case) -> PathBuf {
     PathBuf::from("out").join(case.stem())
 }

@@ -31,7 +31,11 @@ fn ok(o: &Output) -> String {
 #[test]
 fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
     let out = temp_dir("default");
-    ok(&bin().args(["sweep", "--quiet", "--out"]).arg(&out).output().unwrap());
+    ok(&bin()
+        .args(["sweep", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap());
     let csv = std::fs::read_to_string(out.join("coefficients.csv")).unwrap();
     let mut lines = csv.lines();
     assert_eq!(
@@ -49,36 +53,65 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
     // force-based damping is known to come out 3–3.5 times too high with the dynamic
     // boundary condition (README, "Accuracy"), so it is only bounded to a factor 5;
     // the damping from the radiated wave one wavelength out, within 30 %.
-    assert!((a / a_ref - 1.0).abs() < 0.5, "A = {a}, potential flow {a_ref}");
-    assert!(b > 0.0 && b < 5.0 * b_ref, "B = {b}, potential flow {b_ref}");
+    assert!(
+        (a / a_ref - 1.0).abs() < 0.5,
+        "A = {a}, potential flow {a_ref}"
+    );
+    assert!(
+        b > 0.0 && b < 5.0 * b_ref,
+        "B = {b}, potential flow {b_ref}"
+    );
     let report: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out.join("heave-w2.5057/result.json")).unwrap(),
     )
     .unwrap();
     assert_eq!(report["waves"][1]["wavelengths"].as_f64(), Some(1.0));
     let bw = report["waves"][1]["damping_from_waves"].as_f64().unwrap();
-    assert!((bw / b_ref - 1.0).abs() < 0.3, "B from waves = {bw}, potential flow {b_ref}");
+    assert!(
+        (bw / b_ref - 1.0).abs() < 0.3,
+        "B from waves = {bw}, potential flow {b_ref}"
+    );
     assert!(out.join("coefficients.1").exists());
     assert!(out.join("plots/B_heave_heave.png").exists());
     assert!(out.join("heave-w2.5057/forces.csv").exists());
     // a second sweep reads the finished job back instead of running it
     let second = ok(&bin().args(["sweep", "--out"]).arg(&out).output().unwrap());
     assert!(second.contains("0 to run"), "{second}");
-    assert_eq!(std::fs::read_to_string(out.join("coefficients.csv")).unwrap(), csv);
+    assert_eq!(
+        std::fs::read_to_string(out.join("coefficients.csv")).unwrap(),
+        csv
+    );
 }
 
 #[test]
 fn check_prints_the_jobs_and_refuses_inconsistent_cases() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let s = ok(&bin().arg("check").arg(root.join("cases/barge-quick.toml")).output().unwrap());
-    for j in ["heave-w1.6000", "pitch-w1.8000", "2VB-w2.0000", "3VB-w1.6000"] {
+    let s = ok(&bin()
+        .arg("check")
+        .arg(root.join("cases/barge-quick.toml"))
+        .output()
+        .unwrap());
+    for j in [
+        "heave-w1.6000",
+        "pitch-w1.8000",
+        "2VB-w2.0000",
+        "3VB-w1.6000",
+    ] {
         assert!(s.contains(j), "{s}");
     }
     let base = std::fs::read_to_string(root.join("cases/barge-quick.toml")).unwrap();
     let dir = temp_dir("check");
     for (from, to, key) in [
-        ("frequencies = [1.6, 1.8, 2.0]", "frequencies = [1.6, -1.0]", "radiation.frequencies[1]"),
-        ("modes = [\"heave\", \"pitch\", \"2VB\", \"3VB\"]", "modes = [\"heave\", \"4VB\"]", "radiation.modes[1]"),
+        (
+            "frequencies = [1.6, 1.8, 2.0]",
+            "frequencies = [1.6, -1.0]",
+            "radiation.frequencies[1]",
+        ),
+        (
+            "modes = [\"heave\", \"pitch\", \"2VB\", \"3VB\"]",
+            "modes = [\"heave\", \"4VB\"]",
+            "radiation.modes[1]",
+        ),
         ("amplitude = 0.2 ", "amplitude = 9.0 ", "amplitude"),
         ("depth = 15.0", "depth = 3.0", "depth"),
     ] {

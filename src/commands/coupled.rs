@@ -292,8 +292,8 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
         let k = s.kinematics();
         let f = s.last_forces();
         let mut row = vec![info.time + info.dt];
-        for r in 0..k.q.len() {
-            row.extend([k.q[r], k.qdot[r], f[r]]);
+        for ((q, qd), fr) in k.q.iter().zip(&k.qdot).zip(f) {
+            row.extend([*q, *qd, *fr]);
         }
         let w = s.work();
         row.extend([s.energy(), w.fluid, w.weight, w.external, w.damping]);

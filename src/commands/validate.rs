@@ -263,7 +263,7 @@ pub fn heave_rectangle(
             ("b'", eb, 0.10),
             ("b'_waves/b'", ew, 0.15),
         ] {
-            if !(e.abs() <= tol) {
+            if e.is_nan() || e.abs() > tol {
                 failures.push(format!(
                     "{what} at ω' = {} off by {:+.1}% (criterion {:.0}%)",
                     h.omega_prime,

@@ -14,9 +14,12 @@
 //!
 //! * predictor: q_{n+½} = q_n + ½dt q̇_n, q̇_{n+½} = q̇_n + ½dt q̈(F_n), explicit;
 //! * corrector: the average-acceleration (trapezoidal) rule with the force at t + dt/2,
-//!   (m + m_a)(q̇_{n+1} − q̇_n)/dt = F_{n+½} + G + E + m_a q̈_{n−½}
-//!                                   − c (q̇_n + q̇_{n+1})/2 − k (q_n + q_{n+1})/2,
-//!   q_{n+1} = q_n + dt (q̇_n + q̇_{n+1})/2.
+//!   q_{n+1} = q_n + dt (q̇_n + q̇_{n+1})/2 and
+//!
+//! ```text
+//! (m + m_a)(q̇_{n+1} − q̇_n)/dt = F_{n+½} + G + E + m_a q̈_{n−½}
+//!                               − c (q̇_n + q̇_{n+1})/2 − k (q_n + q_{n+1})/2.
+//! ```
 //!
 //! The structural terms (k, c) are implicit, so a stiff, light structure is stable at
 //! any step (the trapezoidal rule conserves the energy of a free oscillator exactly
