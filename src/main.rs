@@ -26,6 +26,22 @@ use case::Case;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Backend of the fluid's pair terms: cpu, gpu or auto (a GPU adapter if one exists,
+    /// else the CPU); overrides the case's `[fluid] backend`.
+    #[arg(long, global = true)]
+    backend: Option<String>,
+}
+
+/// Applies `--backend` to a loaded case.
+fn apply_backend(case: &mut Case, backend: &Option<String>) -> anyhow::Result<()> {
+    if let Some(b) = backend {
+        let b: fluid_sph::gpu::Backend =
+            b.parse().map_err(|e| anyhow::anyhow!("--backend: {e}"))?;
+        let mut fluid = case.fluid()?.clone();
+        fluid.backend = b;
+        case.fluid = Some(fluid);
+    }
+    Ok(())
 }
 
 #[derive(Subcommand)]
@@ -199,6 +215,24 @@ enum BenchCase {
         /// Worker threads [all cores].
         #[arg(long)]
         threads: Option<usize>,
+        /// Backends to time, e.g. cpu,gpu [cpu, and gpu when an adapter exists].
+        #[arg(long, value_delimiter = ',')]
+        backend: Vec<String>,
+    },
+    /// A 3-D dam break of about the paper's particle count (4 million by default).
+    Large {
+        /// Particles to aim for.
+        #[arg(long, default_value_t = 4_000_000)]
+        particles: usize,
+        /// Steps to run.
+        #[arg(long, default_value_t = 10)]
+        steps: u64,
+        /// Worker threads [all cores].
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Backends to time, e.g. cpu,gpu [cpu, and gpu when an adapter exists].
+        #[arg(long, value_delimiter = ',')]
+        backend: Vec<String>,
     },
 }
 
@@ -219,6 +253,7 @@ fn default_out(case: &Case) -> PathBuf {
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
+    let backend = cli.backend;
     match cli.command {
         Command::Modes { case, out, json } => {
             let case = Case::load(&case)?;
@@ -233,7 +268,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             threads,
         } => {
             set_threads(threads)?;
-            let case = Case::load(&case)?;
+            let mut case = Case::load(&case)?;
+            apply_backend(&mut case, &backend)?;
             let out = out.unwrap_or_else(|| default_out(&case));
             commands::simulate::run(&case, &out, resume, quiet)?;
         }
@@ -247,7 +283,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             threads,
         } => {
             set_threads(threads)?;
-            let case = Case::load(&case)?;
+            let mut case = Case::load(&case)?;
+            apply_backend(&mut case, &backend)?;
             let out = out.unwrap_or_else(|| default_out(&case));
             commands::radiation::run_one(&case, &mode, omega, &out, resume, quiet)?;
         }
@@ -266,6 +303,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 Some(p) => Case::load(p)?,
                 None => builtin::parse(builtin::DEFAULT_CASE, "default.toml")?,
             };
+            apply_backend(&mut loaded, &backend)?;
             let out = out.unwrap_or_else(|| default_out(&loaded));
             if case.is_none() {
                 builtin::attach_reference(&mut loaded, &out)?;
@@ -280,7 +318,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             threads,
         } => {
             set_threads(threads)?;
-            let case = Case::load(&case)?;
+            let mut case = Case::load(&case)?;
+            apply_backend(&mut case, &backend)?;
             let out = out.unwrap_or_else(|| default_out(&case));
             commands::coupled::run(&case, &out, resume, quiet)?;
         }
@@ -328,10 +367,25 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     particles,
                     steps,
                     threads,
+                    backend,
                 },
         } => {
             set_threads(threads)?;
-            commands::bench::dam_break(&particles, steps.max(2))?;
+            let b = commands::bench::backends(&backend)?;
+            commands::bench::dam_break(&particles, steps.max(2), &b)?;
+        }
+        Command::Bench {
+            case:
+                BenchCase::Large {
+                    particles,
+                    steps,
+                    threads,
+                    backend,
+                },
+        } => {
+            set_threads(threads)?;
+            let b = commands::bench::backends(&backend)?;
+            commands::bench::large(particles, steps.max(2), &b)?;
         }
     }
     Ok(())

@@ -212,6 +212,9 @@ impl Runner {
         let t_start = sim.time();
         let steps_start = sim.steps();
         let n = sim.particles().len();
+        if self.plan.progress {
+            eprintln!("{}: {}", self.plan.label, sim.backend_name());
+        }
         let mut progress = Progress::new(
             self.plan.progress,
             &self.plan.label,

@@ -76,13 +76,22 @@ fn bad_coupled_input_names_the_key() {
             "section_mass = -1.0",
             "coupled.section_mass",
         ),
-        ("duration = 12.0", "duration = 0.0", "coupled.duration"),
+        ("duration = 17.0", "duration = 0.0", "coupled.duration"),
         (
             "added_mass_estimate = 1600.0",
             "added_mass_estimate = -5.0",
             "added_mass_estimate",
         ),
-        ("initial_q = 0.1", "initial_q = 0.1\nspring = 3.0", "spring"),
+        (
+            "initial_qdot = 0.5",
+            "initial_qdot = 0.5\nspring = 3.0",
+            "spring",
+        ),
+        (
+            "release_time = 5.0",
+            "release_time = 50.0",
+            "coupled.release_time",
+        ),
     ] {
         let case = dir.join("case.toml");
         std::fs::write(&case, base.replace(from, to)).unwrap();

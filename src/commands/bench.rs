@@ -1,31 +1,106 @@
-//! `hydroelastic bench dam-break`: the reference WCSPH code's own 171,496-particle dam
-//! break (`shared/bench/`), run with its formulation — h = √3 dp, α = 0.1, Molteni
-//! δ = 0.1, DBC, symplectic, CFL 0.2 — for a fixed number of steps, printing
-//! throughput figures.
+//! `hydroelastic bench ...`: throughput figures per backend.
+//!
+//! * `dam-break`: the reference WCSPH code's own 171,496-particle dam break
+//!   (`shared/bench/`), run with its formulation — h = √3 dp, α = 0.1, Molteni δ = 0.1,
+//!   DBC, symplectic, CFL 0.2 — for a fixed number of steps;
+//! * `large`: a 3-D Koshizuka–Oka dam break refined to about the paper's particle count
+//!   (4 million by default), same formulation.
 
 use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 
+use fluid_sph::cases::{DamBreak, Layout};
+use fluid_sph::gpu::Backend;
 use fluid_sph::{AtRest, DensityDiffusion, LinearBody, SchemeSpec, Setup, Simulation};
 
 /// Particle spacing of the bench case (m).
 const DP: f64 = 0.0085;
 
-/// Runs the bench and prints its figures.
-pub fn dam_break(particles: &Path, steps: u64) -> Result<()> {
+/// The backends a bench runs: the list given, or the CPU and, when an adapter exists,
+/// the GPU.
+pub fn backends(list: &[String]) -> Result<Vec<Backend>> {
+    if list.is_empty() {
+        let mut v = vec![Backend::Cpu];
+        if fluid_sph::gpu::GpuContext::new().is_ok() {
+            v.push(Backend::Gpu);
+        }
+        return Ok(v);
+    }
+    list.iter()
+        .map(|s| s.parse::<Backend>().map_err(anyhow::Error::from))
+        .collect()
+}
+
+fn reference_scheme(dx: f64) -> SchemeSpec {
+    let mut scheme = SchemeSpec::with_dx(dx);
+    scheme.h_coefficient = 3f64.sqrt();
+    scheme.alpha = 0.1;
+    scheme.density_diffusion = DensityDiffusion::Molteni;
+    scheme.delta = 0.1;
+    scheme
+}
+
+/// Times `steps` steps of `setup` on each backend and prints the figures.
+fn time_backends(setup: &Setup, steps: u64, backends: &[Backend]) -> Result<()> {
+    let n = setup.particles.len();
+    let mut rates = Vec::new();
+    for &b in backends {
+        let mut s = setup.clone();
+        s.scheme.backend = b;
+        let mut sim = Simulation::new(s).map_err(anyhow::Error::from)?;
+        let mut drv = AtRest(0);
+        // one untimed step builds the buffers
+        sim.step(&mut drv).map_err(anyhow::Error::from)?;
+        let start = Instant::now();
+        for _ in 1..steps {
+            sim.step(&mut drv).map_err(anyhow::Error::from)?;
+        }
+        let wall = start.elapsed().as_secs_f64();
+        let timed = steps - 1;
+        let ps = n as f64 * timed as f64 / wall;
+        let (nb, cand) = sim.neighbour_statistics();
+        println!("backend: {}", sim.backend_name());
+        println!(
+            "  steps: {steps} (first untimed), simulated time {:.6} s, wall {wall:.3} s",
+            sim.time()
+        );
+        if b == Backend::Cpu {
+            println!("  simd: {}", fluid_sph::cpu::pairs::simd_level());
+        }
+        println!("  particle-steps/s: {ps:.4e}");
+        println!("  particle-RHS/s: {:.4e}", 2.0 * ps);
+        println!("  neighbours per fluid particle: {nb:.1} (candidates examined: {cand:.1})");
+        println!(
+            "  host bytes per particle: {:.0}",
+            sim.memory_bytes() as f64 / n as f64
+        );
+        if b != Backend::Cpu && sim.backend_name().starts_with("gpu") {
+            println!(
+                "  GPU bytes per particle: {} (pair stage: inputs and outputs; the state stays on the host)",
+                fluid_sph::gpu::pairs::GpuPairs::BYTES_PER_ENTRY
+            );
+        }
+        rates.push((sim.backend_name(), ps));
+    }
+    if rates.len() > 1 {
+        for (name, r) in &rates[1..] {
+            println!("ratio {name} / {}: {:.2}", rates[0].0, r / rates[0].1);
+        }
+    }
+    Ok(())
+}
+
+/// The 171k dam break of `shared/bench/`.
+pub fn dam_break(particles: &Path, steps: u64, backends: &[Backend]) -> Result<()> {
     let tables = crate::case::FluidTables {
         particles: Some(crate::case::ParticleFileSpec {
             csv: particles.to_path_buf(),
         }),
         ..Default::default()
     };
-    let mut scheme = SchemeSpec::with_dx(DP);
-    scheme.h_coefficient = 3f64.sqrt();
-    scheme.alpha = 0.1;
-    scheme.density_diffusion = DensityDiffusion::Molteni;
-    scheme.delta = 0.1;
+    let mut scheme = reference_scheme(DP);
     // c0 = 20 √(g · 0.289) as in the reference case (bench README)
     scheme.sound_speed = Some(20.0 * (9.81f64 * 0.289).sqrt());
     let setup = tables.setup(&scheme, Path::new("")).with_context(|| {
@@ -38,33 +113,42 @@ pub fn dam_break(particles: &Path, steps: u64) -> Result<()> {
         body: LinearBody::default(),
         ..setup
     };
-    let mut sim = Simulation::new(setup).map_err(anyhow::Error::from)?;
-    let n = sim.particles().len();
-    let mut drv = AtRest(0);
-    // one untimed step builds the buffers
-    sim.step(&mut drv).map_err(anyhow::Error::from)?;
-    let start = Instant::now();
-    for _ in 1..steps {
-        sim.step(&mut drv).map_err(anyhow::Error::from)?;
-    }
-    let wall = start.elapsed().as_secs_f64();
-    let timed = steps - 1;
-    let (nb, cand) = sim.neighbour_statistics();
-    let ps = n as f64 * timed as f64 / wall;
-    println!("case: DualSPHysics 01_DamBreak, {n} particles (dp = {DP} m)");
     println!(
-        "steps: {steps} (first untimed), simulated time {:.6} s",
-        sim.time()
+        "case: DualSPHysics 01_DamBreak, {} particles (dp = {DP} m)",
+        setup.particles.len()
     );
     println!("threads: {}", rayon::current_num_threads());
-    println!("simd: {}", fluid_sph::cpu::pairs::simd_level());
-    println!("wall time: {wall:.3} s for {timed} steps");
-    println!("particle-steps/s: {ps:.4e}");
-    println!("particle-RHS/s: {:.4e}", 2.0 * ps);
-    println!("neighbours per fluid particle: {nb:.1} (candidates examined: {cand:.1})");
+    time_backends(&setup, steps, backends)
+}
+
+/// A 3-D Koshizuka–Oka dam break (tank as wide as the column is long, full width)
+/// refined to about `target` particles.
+pub fn large(target: usize, steps: u64, backends: &[Backend]) -> Result<()> {
+    let layout = Layout::ThreeD {
+        width: 0.146,
+        half: false,
+    };
+    let build = |res: usize| {
+        let db = DamBreak::koshizuka_oka(res, layout);
+        let mut scheme = db.scheme();
+        let base = reference_scheme(scheme.dx);
+        scheme.h_coefficient = base.h_coefficient;
+        scheme.alpha = base.alpha;
+        scheme.density_diffusion = base.density_diffusion;
+        scheme.delta = base.delta;
+        db.setup(scheme)
+    };
+    // particle count grows as the resolution cubed
+    let trial = 12;
+    let n0 = build(trial).particles.len();
+    let res = ((trial as f64) * (target as f64 / n0 as f64).cbrt())
+        .round()
+        .max(4.0) as usize;
+    let setup = build(res);
     println!(
-        "bytes per particle: {:.0}",
-        sim.memory_bytes() as f64 / n as f64
+        "case: 3-D Koshizuka & Oka dam break, L/{res}, {} particles (target {target})",
+        setup.particles.len()
     );
-    Ok(())
+    println!("threads: {}", rayon::current_num_threads());
+    time_backends(&setup, steps, backends)
 }

@@ -227,7 +227,9 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
         .collect();
     let dofs_copy = dofs.clone();
     let structure = Rc::new(RefCell::new(
-        ModalStructure::new(dofs, layout.symmetry_factor).map_err(anyhow::Error::from)?,
+        ModalStructure::new(dofs, layout.symmetry_factor)
+            .map_err(anyhow::Error::from)?
+            .with_release_time(spec.release_time),
     ));
     let mut driver = SharedStructure(structure.clone());
     let mut sim = Simulation::new(setup).map_err(anyhow::Error::from)?;
@@ -301,7 +303,12 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
     });
     result?;
     // analysis of the whole record
-    let table = read_numeric_csv(&out.join("coupled.csv"))?;
+    let mut table = read_numeric_csv(&out.join("coupled.csv"))?;
+    // the record from the release on
+    let first = table[0].partition_point(|&t| t < spec.release_time);
+    for c in table.iter_mut() {
+        c.drain(..first);
+    }
     let t = &table[0];
     let mut modes_out = Vec::new();
     let mut chart_series = Vec::new();

@@ -326,7 +326,7 @@ pub fn sweep(
     if jobs > 1 && pending.len() > 1 {
         let path = case_path
             .context("--jobs needs a case file (the built-in default runs in one process)")?;
-        run_parallel(path, out, &pending, jobs, quiet)?;
+        run_parallel(path, out, &pending, jobs, rc.scheme.backend, quiet)?;
     } else {
         for j in &pending {
             let resume = job_dir(out, j).join(crate::runner::CHECKPOINT).exists();
@@ -369,6 +369,7 @@ fn run_parallel(
     out: &Path,
     pending: &[&Job],
     jobs: usize,
+    backend: fluid_sph::gpu::Backend,
     quiet: bool,
 ) -> Result<()> {
     let exe = std::env::current_exe()?;
@@ -394,6 +395,12 @@ fn run_parallel(
                     "--threads",
                     &threads.to_string(),
                     "--quiet",
+                    "--backend",
+                    match backend {
+                        fluid_sph::gpu::Backend::Cpu => "cpu",
+                        fluid_sph::gpu::Backend::Gpu => "gpu",
+                        fluid_sph::gpu::Backend::Auto => "auto",
+                    },
                     "--out",
                 ])
                 .arg(out);

@@ -49,6 +49,10 @@ pub struct CoupledSpec {
     /// Mass per metre of a section run (kg/m); required with `section_layers`.
     #[serde(default)]
     pub section_mass: Option<f64>,
+    /// Time (s) the body is held at rest at its draft while the fluid settles around
+    /// it; the initial conditions are released then [0].
+    #[serde(default)]
+    pub release_time: f64,
     /// Remove the fluid: the modes oscillate at their dry frequencies (a check).
     #[serde(default)]
     pub vacuum: bool,
@@ -108,6 +112,18 @@ impl CoupledSpec {
             return Err(CouplingError::invalid(
                 "coupled.duration",
                 format!("must be positive (got {})", self.duration),
+            ));
+        }
+        if !(self.release_time.is_finite()
+            && self.release_time >= 0.0
+            && self.release_time < self.duration)
+        {
+            return Err(CouplingError::invalid(
+                "coupled.release_time",
+                format!(
+                    "must be ≥ 0 and before the end of the run (got {})",
+                    self.release_time
+                ),
             ));
         }
         if !(self.design_omega.is_finite() && self.design_omega > 0.0) {
@@ -182,34 +198,50 @@ pub struct Decay {
     pub mean: f64,
 }
 
-/// Analyses a free decay: the mean is taken over the last `tail` of the record, the
-/// peaks are parabola-refined maxima of q − mean above `floor` × the first peak.
+/// Analyses a free decay: the mean is taken over the last `tail` seconds of the record;
+/// the record is cut into lobes where q − mean crosses zero (with a hysteresis of
+/// `floor` × the largest excursion, so noise does not split a lobe), and each positive
+/// lobe's maximum, refined by a parabola, is a peak (not the lobe the record starts in). Peaks stop at the first one below
+/// `floor` × the first. Needs two peaks.
 pub fn decay(t: &[f64], q: &[f64], tail: f64, floor: f64) -> Option<Decay> {
     let n = t.len();
     if n < 5 {
         return None;
     }
-    let t_end = t[n - 1];
-    let tail_start = t_end - tail;
+    let tail_start = t[n - 1] - tail;
     let (s, c) = t
         .iter()
         .zip(q)
         .filter(|(ti, _)| **ti >= tail_start)
         .fold((0.0, 0usize), |(s, c), (_, qi)| (s + qi, c + 1));
     let mean = if c > 0 { s / c as f64 } else { 0.0 };
+    let x: Vec<f64> = q.iter().map(|v| v - mean).collect();
+    let big = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if big == 0.0 {
+        return None;
+    }
+    let band = floor * big;
+    // lobes: a positive lobe starts above +band and ends below −band
     let mut peaks: Vec<(f64, f64)> = Vec::new();
-    for i in 1..n - 1 {
-        let (a, b, d) = (q[i - 1] - mean, q[i] - mean, q[i + 1] - mean);
-        if b > 0.0 && b >= a && b > d {
-            // parabola through the three samples (uniform spacing assumed locally)
-            let den = a - 2.0 * b + d;
-            let off = if den.abs() > 0.0 {
-                0.5 * (a - d) / den
-            } else {
-                0.0
-            };
-            let h = 0.5 * (t[i + 1] - t[i - 1]);
-            peaks.push((t[i] + off * h, b - 0.25 * (a - d) * off));
+    // a lobe the record starts in is not counted: its maximum may lie before it
+    let mut in_positive = x[0] > band;
+    let mut best: Option<usize> = None;
+    for i in 1..n {
+        if in_positive {
+            if let Some(b) = best
+                && x[i] > x[b]
+            {
+                best = Some(i);
+            }
+            if x[i] < -band {
+                if let Some(b) = best.take() {
+                    peaks.push(refine(t, &x, b));
+                }
+                in_positive = false;
+            }
+        } else if x[i] > band {
+            in_positive = true;
+            best = Some(i);
         }
     }
     let first = peaks.first()?.1;
@@ -221,14 +253,28 @@ pub fn decay(t: &[f64], q: &[f64], tail: f64, floor: f64) -> Option<Decay> {
         return None;
     }
     let k = peaks.len() - 1;
-    let period = (peaks[k].0 - peaks[0].0) / k as f64;
-    let log_decrement = (peaks[0].1 / peaks[k].1).ln() / k as f64;
     Some(Decay {
-        period,
-        log_decrement,
+        period: (peaks[k].0 - peaks[0].0) / k as f64,
+        log_decrement: (peaks[0].1 / peaks[k].1).ln() / k as f64,
         peaks: peaks.len(),
         mean,
     })
+}
+
+/// The maximum near sample `i`, by a parabola through its neighbours.
+fn refine(t: &[f64], x: &[f64], i: usize) -> (f64, f64) {
+    if i == 0 || i + 1 >= x.len() {
+        return (t[i], x[i]);
+    }
+    let (a, b, d) = (x[i - 1], x[i], x[i + 1]);
+    let den = a - 2.0 * b + d;
+    let off = if den.abs() > 0.0 {
+        0.5 * (a - d) / den
+    } else {
+        0.0
+    };
+    let h = 0.5 * (t[i + 1] - t[i - 1]);
+    (t[i] + off * h, b - 0.25 * (a - d) * off)
 }
 
 #[cfg(test)]
@@ -255,5 +301,13 @@ mod tests {
             d.mean
         );
         assert!((d.mean - mean).abs() < 1e-3);
+        // noise does not add peaks
+        let noisy: Vec<f64> = q
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + 2e-4 * ((i * 7919 % 13) as f64 / 6.0 - 1.0))
+            .collect();
+        let dn = decay(&t, &noisy, 5.0, 0.05).unwrap();
+        assert!((dn.period / d.period - 1.0).abs() < 1e-2, "{dn:?}");
     }
 }

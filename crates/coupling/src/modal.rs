@@ -103,6 +103,8 @@ pub struct ModalStructure {
     last_force: Vec<f64>,
     failure: Option<String>,
     work: Work,
+    release: f64,
+    released: bool,
 }
 
 /// Work done on the structure since the start, summed over the modes (J): by the
@@ -147,20 +149,41 @@ impl ModalStructure {
             }
         }
         let n = dofs.len();
-        Ok(Self {
-            q: dofs.iter().map(|d| d.initial_q).collect(),
-            qdot: dofs
-                .iter()
-                .map(|d| if d.held { 0.0 } else { d.initial_qdot })
-                .collect(),
+        let mut s = Self {
+            q: vec![0.0; n],
+            qdot: vec![0.0; n],
             accel: vec![0.0; n],
             flips: vec![0; n],
             last_force: vec![0.0; n],
             failure: None,
             work: Work::default(),
+            release: 0.0,
+            released: false,
             dofs,
             force_scale,
-        })
+        };
+        s.release_now();
+        Ok(s)
+    }
+
+    /// Holds every mode at rest at q = 0 until `time`, so the fluid settles around the
+    /// body, and releases the initial conditions then.
+    pub fn with_release_time(mut self, time: f64) -> Self {
+        self.release = time.max(0.0);
+        if self.release > 0.0 {
+            self.released = false;
+            self.q.iter_mut().for_each(|q| *q = 0.0);
+            self.qdot.iter_mut().for_each(|v| *v = 0.0);
+        }
+        self
+    }
+
+    fn release_now(&mut self) {
+        for (r, d) in self.dofs.iter().enumerate() {
+            self.q[r] = d.initial_q;
+            self.qdot[r] = if d.held { 0.0 } else { d.initial_qdot };
+        }
+        self.released = true;
     }
 
     /// Current q and q̇.
@@ -210,8 +233,14 @@ impl ModalStructure {
         )
     }
 
+    /// Whether the initial conditions have been released.
+    pub fn released(&self) -> bool {
+        self.released
+    }
+
     /// Replaces the state (a resumed run).
     pub fn set_state(&mut self, q: Vec<f64>, qdot: Vec<f64>, accel: Vec<f64>, work: Work) {
+        self.released = self.released || q.iter().chain(&qdot).any(|v| *v != 0.0);
         self.q = q;
         self.qdot = qdot;
         self.accel = accel;
@@ -225,6 +254,9 @@ impl ModalStructure {
     /// Predictor: q and q̇ at t + dt/2 from the forces at t (no state change).
     fn predict(&self, t: f64, dt: f64, forces: &[f64]) -> Kinematics {
         let mut k = self.kinematics();
+        if !self.released {
+            return k;
+        }
         for (r, d) in self.dofs.iter().enumerate() {
             if d.held {
                 continue;
@@ -248,7 +280,7 @@ impl ModalStructure {
             let f = self.force(forces, r);
             self.last_force[r] = f;
             let d = &self.dofs[r];
-            if d.held {
+            if d.held || !self.released {
                 continue;
             }
             let (q0, v0) = (self.q[r], self.qdot[r]);
@@ -294,7 +326,10 @@ impl ModalStructure {
 }
 
 impl BodyDriver for ModalStructure {
-    fn start(&mut self, _t: f64) -> Kinematics {
+    fn start(&mut self, t: f64) -> Kinematics {
+        if !self.released && t >= self.release {
+            self.release_now();
+        }
         self.kinematics()
     }
     fn half_step(&mut self, t: f64, dt: f64, forces: &[f64]) -> Kinematics {
@@ -379,6 +414,27 @@ mod tests {
         let scale = w.fluid.abs() + w.external.abs() + w.damping.abs() + e0;
         assert!(((s.energy() - e0) - balance).abs() < 1e-9 * scale);
         assert!(w.damping > 0.0 && w.fluid.abs() > 0.0);
+    }
+
+    #[test]
+    fn modes_rest_until_the_release_time_then_start_from_their_initial_conditions() {
+        let mut d = dof(1.0, 4.0);
+        d.initial_qdot = 0.5;
+        let mut s = ModalStructure::new(vec![d], 1.0)
+            .unwrap()
+            .with_release_time(1.0);
+        let dt = 0.01;
+        let mut t = 0.0;
+        while t < 0.995 {
+            let k = s.start(t);
+            assert_eq!((k.q[0], k.qdot[0]), (0.0, 0.0));
+            s.half_step(t, dt, &[3.0]);
+            s.full_step(t, dt, &[3.0]);
+            t += dt;
+        }
+        assert!(!s.released());
+        let k = s.start(1.0);
+        assert!(s.released() && k.q[0] == 0.1 && k.qdot[0] == 0.5);
     }
 
     #[test]

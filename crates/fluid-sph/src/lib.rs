@@ -18,6 +18,7 @@ pub mod cpu;
 pub mod damping;
 pub mod eos;
 pub mod ghosts;
+pub mod gpu;
 pub mod grid;
 pub mod kernel;
 pub mod particles;

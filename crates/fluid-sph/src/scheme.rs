@@ -129,6 +129,9 @@ pub struct SchemeSpec {
     /// Boundary model: "dbc" or "mdbc" ["dbc"].
     #[serde(default)]
     pub boundary: BoundaryModel,
+    /// Backend of the pair terms: "cpu", "gpu" or "auto" (a GPU if one exists) ["cpu"].
+    #[serde(default)]
+    pub backend: crate::gpu::Backend,
 }
 
 impl SchemeSpec {
@@ -153,6 +156,7 @@ impl SchemeSpec {
             boundary_density_floor: true,
             cells_per_support: d_cells(),
             boundary: BoundaryModel::default(),
+            backend: crate::gpu::Backend::default(),
         }
     }
 

@@ -165,6 +165,9 @@ impl Simulation {
             }
         });
         let dt_floor = 1e-4 * setup.scheme.cfl * constants.h / constants.eos.c0;
+        let gpu = crate::gpu::GpuContext::for_backend(setup.scheme.backend)?
+            .map(crate::gpu::pairs::GpuPairs::new)
+            .transpose()?;
         Ok(Self {
             scheme: setup.scheme,
             constants,
@@ -176,13 +179,21 @@ impl Simulation {
             damping: setup.damping,
             body: setup.body,
             domain,
-            cpu: CpuEvaluator::default(),
+            cpu: CpuEvaluator::with_gpu(gpu),
             rhs: Rhs::default(),
             saved_pos: Vec::new(),
             saved_vel: Vec::new(),
             saved_rho: Vec::new(),
             dt_floor,
         })
+    }
+
+    /// Which backend evaluates the pair terms: the GPU adapter, or the CPU.
+    pub fn backend_name(&self) -> String {
+        match &self.cpu.gpu {
+            Some(g) => format!("gpu: {}", g.adapter()),
+            None => format!("cpu: rayon, {} threads", rayon::current_num_threads()),
+        }
     }
 
     /// The particles now.

@@ -40,6 +40,9 @@ pub struct CpuEvaluator {
     sums: Vec<PairSums>,
     /// mDBC densities of the last evaluation by master index (NaN where not used).
     pub boundary_rho: Vec<f64>,
+    /// The GPU pair-term stage, when the GPU backend was chosen: the same sums over
+    /// the same view, evaluated by wgpu instead of rayon.
+    pub gpu: Option<crate::gpu::pairs::GpuPairs>,
 }
 
 /// Settings of the modified dynamic boundary condition.
@@ -54,6 +57,14 @@ pub struct MdbcSettings {
 }
 
 impl CpuEvaluator {
+    /// An evaluator whose pair terms run on `gpu` when given.
+    pub fn with_gpu(gpu: Option<crate::gpu::pairs::GpuPairs>) -> Self {
+        Self {
+            gpu,
+            ..Default::default()
+        }
+    }
+
     /// Evaluates the pair terms of every particle. With `mdbc`, boundary particles that
     /// have ghost nodes first take their density from the fluid ([`mdbc`]), left in
     /// `boundary_rho` for the caller to store.
@@ -89,12 +100,16 @@ impl CpuEvaluator {
         }
         let n = parts.len();
         let view = &self.view;
-        self.sums.clear();
-        self.sums.resize(view.len(), PairSums::default());
-        self.sums
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, slot)| evaluate_chunk(view, c * CHUNK, slot, n, k));
+        if let Some(gpu) = self.gpu.as_mut() {
+            gpu.evaluate(view, n, k, &mut self.sums)?;
+        } else {
+            self.sums.clear();
+            self.sums.resize(view.len(), PairSums::default());
+            self.sums
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, slot)| evaluate_chunk(view, c * CHUNK, slot, n, k));
+        }
         out.acc.resize(n, [0.0; 3]);
         out.drho.resize(n, 0.0);
         out.nu.resize(n, 0.0);

@@ -1,0 +1,81 @@
+//! A forced-heave radiation run on the GPU backend gives the same generalised force
+//! history as on the CPU (within 1 % of the dynamic force), on the coarse heaving
+//! rectangle of the built-in default case. With `HYDROELASTIC_REQUIRE_GPU` set (CI) a
+//! missing adapter is a failure; without it the test says it was skipped.
+
+use coupling::{BoxHull, Job, RadiationRun, TankDesign};
+use fluid_sph::gpu::{Backend, GpuContext};
+use fluid_sph::{SchemeSpec, Simulation};
+
+#[test]
+fn forced_heave_forces_agree_between_backends() {
+    if let Err(e) = GpuContext::new() {
+        if std::env::var_os("HYDROELASTIC_REQUIRE_GPU").is_some() {
+            panic!("HYDROELASTIC_REQUIRE_GPU is set but there is no adapter: {e}");
+        }
+        eprintln!("skipped: no GPU adapter ({e})");
+        return;
+    }
+    let hull = BoxHull {
+        length: 1.0,
+        breadth: 2.0,
+        depth: 2.0,
+        draft: 1.0,
+    };
+    let design = TankDesign {
+        depth: 5.0,
+        wave_zone_wavelengths: 1.0,
+        damping_zone_wavelengths: 0.5,
+        wave_zone: None,
+        damping_zone: None,
+        damping_strength: None,
+        half: false,
+        wall_height: None,
+        layers: 2,
+    };
+    let job = Job {
+        mode: "heave".into(),
+        omega: 2.5057,
+        amplitude: 0.1,
+        duration: Some(1.5),
+        periods: None,
+        ramp_periods: 0.25,
+        transient_periods: 0.0,
+        settle_periods: 0.0,
+        tank: design,
+    };
+    let modes = [modes::Mode::heave(1.0)];
+    let mut scheme = SchemeSpec::with_dx(0.25);
+    scheme.density = 1000.0;
+    let run = RadiationRun::new(&job, &hull, &modes, &scheme, Some(1)).unwrap();
+    let history = |backend: Backend| {
+        let mut s = scheme.clone();
+        s.backend = backend;
+        let setup = run
+            .setup(&s, &modes, modes::DisplacementModel::Vertical)
+            .unwrap();
+        let mut sim = Simulation::new(setup).unwrap();
+        let mut drv = run.motion;
+        let mut f = Vec::new();
+        while sim.time() < run.duration {
+            let info = sim.step(&mut drv).unwrap();
+            f.push((info.time, run.whole_body(&info.body_forces)[0]));
+        }
+        f
+    };
+    let cpu = history(Backend::Cpu);
+    let gpu = history(Backend::Gpu);
+    assert_eq!(cpu.len(), gpu.len(), "the time steps differ");
+    let f0 = cpu[0].1;
+    let amplitude = cpu.iter().fold(0.0f64, |m, (_, f)| m.max((f - f0).abs()));
+    let worst = cpu
+        .iter()
+        .zip(&gpu)
+        .fold(0.0f64, |m, (a, b)| m.max((a.1 - b.1).abs()));
+    eprintln!(
+        "{} steps: dynamic force amplitude {amplitude:.1} N/m, largest CPU–GPU difference {worst:.3e} N/m",
+        cpu.len()
+    );
+    assert!(amplitude > 100.0, "the body hardly moved: {amplitude}");
+    assert!(worst < 0.01 * amplitude, "{worst} vs {amplitude}");
+}

@@ -1,0 +1,320 @@
+//! The pair-term stage on the GPU (`pairs.wgsl`): uploads the sorted view, dispatches
+//! one invocation per entry and reads back the sums in view order, the same
+//! [`PairSums`] the CPU loop gives.
+
+use wgpu::util::DeviceExt;
+
+use super::GpuContext;
+use crate::SphError;
+use crate::cpu::pairs::{PairConstants, PairSums};
+use crate::cpu::view::View;
+use crate::particles::Kind;
+
+/// The WGSL source of the stage.
+pub const SHADER: &str = include_str!("pairs.wgsl");
+
+/// Invocations per workgroup (as in the shader).
+const WORKGROUP: u32 = 64;
+
+/// The uniform block of the shader.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Params {
+    h: f32,
+    inv_h: f32,
+    gc: f32,
+    eta2: f32,
+    alpha: f32,
+    diffusion: f32,
+    hydrostatic: f32,
+    cell: f32,
+    support2: f32,
+    radius: i32,
+    nx: u32,
+    ny: u32,
+    nz: u32,
+    entries: u32,
+    n_real: u32,
+    row_width: u32,
+}
+
+struct Buffers {
+    entries: usize,
+    keys: usize,
+    posc: wgpu::Buffer,
+    velr: wgpu::Buffer,
+    props: wgpu::Buffer,
+    cells: wgpu::Buffer,
+    key_start: wgpu::Buffer,
+    out_acc: wgpu::Buffer,
+    out_nu: wgpu::Buffer,
+    read: wgpu::Buffer,
+}
+
+/// The pair-term stage: pipeline and buffers, grown as needed.
+pub struct GpuPairs {
+    ctx: GpuContext,
+    pipeline: wgpu::ComputePipeline,
+    buffers: Option<Buffers>,
+    staging: Staging,
+}
+
+#[derive(Default)]
+struct Staging {
+    posc: Vec<[f32; 4]>,
+    velr: Vec<[f32; 4]>,
+    props: Vec<[f32; 4]>,
+    cells: Vec<[u32; 4]>,
+}
+
+impl std::fmt::Debug for GpuPairs {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "GpuPairs({})", self.ctx.adapter)
+    }
+}
+
+fn storage(
+    device: &wgpu::Device,
+    label: &str,
+    bytes: usize,
+    extra: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: bytes.max(16) as u64,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | extra,
+        mapped_at_creation: false,
+    })
+}
+
+impl GpuPairs {
+    /// Compiles the stage on the context's device.
+    pub fn new(ctx: GpuContext) -> Result<Self, SphError> {
+        let device = &ctx.device;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("pairs.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("pair terms"),
+            layout: None,
+            module: &module,
+            entry_point: Some("pair_terms"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(SphError::invalid(
+                "backend",
+                format!("GPU pair shader: {e}"),
+            ));
+        }
+        Ok(Self {
+            ctx,
+            pipeline,
+            buffers: None,
+            staging: Staging::default(),
+        })
+    }
+
+    /// The adapter, for messages.
+    pub fn adapter(&self) -> &str {
+        &self.ctx.adapter
+    }
+
+    /// Bytes per view entry on the GPU (inputs and outputs).
+    pub const BYTES_PER_ENTRY: usize = 4 * 16 + 16 + 4;
+
+    /// Refuses a view larger than the adapter's binding and buffer limits, naming them.
+    fn check_limits(&self, entries: usize) -> Result<(), SphError> {
+        let l = &self.ctx.limits;
+        let need = entries as u64 * 16;
+        let binding = l.max_storage_buffer_binding_size;
+        if need > binding || need > l.max_buffer_size {
+            return Err(SphError::invalid(
+                "backend",
+                format!(
+                    "{entries} particles and ghosts need {need} bytes per array, more than the adapter's storage binding limit ({binding} bytes) or buffer limit ({} bytes); use the CPU backend or a larger GPU",
+                    l.max_buffer_size
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn ensure(&mut self, entries: usize, keys: usize) {
+        if let Some(b) = &self.buffers
+            && b.entries >= entries
+            && b.keys >= keys
+        {
+            return;
+        }
+        let d = &self.ctx.device;
+        let (e, k) = (entries.next_power_of_two(), keys.next_power_of_two());
+        let none = wgpu::BufferUsages::empty();
+        self.buffers = Some(Buffers {
+            entries: e,
+            keys: k,
+            posc: storage(d, "posc", e * 16, none),
+            velr: storage(d, "velr", e * 16, none),
+            props: storage(d, "props", e * 16, none),
+            cells: storage(d, "cells", e * 16, none),
+            key_start: storage(d, "key_start", (k + 1) * 4, none),
+            out_acc: storage(d, "out_acc", e * 16, wgpu::BufferUsages::COPY_SRC),
+            out_nu: storage(d, "out_nu", e * 4, wgpu::BufferUsages::COPY_SRC),
+            read: d.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("read back"),
+                size: (e * 20) as u64,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+        });
+    }
+
+    /// The pair sums of every entry of `view` (ghosts get zero), as the CPU's
+    /// `evaluate_chunk` gives them.
+    pub fn evaluate(
+        &mut self,
+        view: &View,
+        n_real: usize,
+        k: &PairConstants,
+        out: &mut Vec<PairSums>,
+    ) -> Result<(), SphError> {
+        let n = view.len();
+        out.clear();
+        out.resize(n, PairSums::default());
+        if n == 0 {
+            return Ok(());
+        }
+        self.check_limits(n)?;
+        let grid = view.grid.expect("view built");
+        let keys = view.key_start.len() - 1;
+        self.ensure(n, keys);
+        let s = &mut self.staging;
+        s.posc.clear();
+        s.velr.clear();
+        s.props.clear();
+        s.cells.clear();
+        for i in 0..n {
+            s.posc
+                .push([view.ox[i], view.oy[i], view.oz[i], view.cx[i]]);
+            s.velr
+                .push([view.vx[i], view.vy[i], view.vz[i], view.rho[i]]);
+            s.props
+                .push([view.prs[i], view.cs[i], view.mass[i], view.vol[i]]);
+            let kind = match view.kind[i] {
+                Kind::Fluid => 0,
+                Kind::Wall => 1,
+                Kind::Body => 2,
+            };
+            let ghost = if (view.src[i] as usize) < n_real {
+                0
+            } else {
+                4
+            };
+            let c = view.cell[i];
+            s.cells.push([c[0], c[1], c[2], kind + ghost]);
+        }
+        let groups = (n as u32).div_ceil(WORKGROUP);
+        let gx = groups.min(self.ctx.limits.max_compute_workgroups_per_dimension);
+        let gy = groups.div_ceil(gx);
+        let params = Params {
+            h: k.h,
+            inv_h: k.inv_h,
+            gc: k.gc,
+            eta2: k.eta2,
+            alpha: k.alpha,
+            diffusion: k.diffusion,
+            hydrostatic: k.hydrostatic,
+            cell: k.cell,
+            support2: k.support2,
+            radius: k.radius,
+            nx: grid.dims[0] as u32,
+            ny: grid.dims[1] as u32,
+            nz: grid.dims[2] as u32,
+            entries: n as u32,
+            n_real: n_real as u32,
+            row_width: gx * WORKGROUP,
+        };
+        let (device, queue) = (&self.ctx.device, &self.ctx.queue);
+        let b = self.buffers.as_ref().expect("ensured");
+        queue.write_buffer(&b.posc, 0, bytemuck::cast_slice(&s.posc));
+        queue.write_buffer(&b.velr, 0, bytemuck::cast_slice(&s.velr));
+        queue.write_buffer(&b.props, 0, bytemuck::cast_slice(&s.props));
+        queue.write_buffer(&b.cells, 0, bytemuck::cast_slice(&s.cells));
+        queue.write_buffer(&b.key_start, 0, bytemuck::cast_slice(&view.key_start));
+        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("pair params"),
+            contents: bytemuck::bytes_of(&params),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let layout = self.pipeline.get_bind_group_layout(0);
+        let entries: Vec<wgpu::BindGroupEntry> = [
+            &uniform,
+            &b.posc,
+            &b.velr,
+            &b.props,
+            &b.cells,
+            &b.key_start,
+            &b.out_acc,
+            &b.out_nu,
+        ]
+        .iter()
+        .enumerate()
+        .map(|(i, buf)| wgpu::BindGroupEntry {
+            binding: i as u32,
+            resource: buf.as_entire_binding(),
+        })
+        .collect();
+        let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("pair terms"),
+            layout: &layout,
+            entries: &entries,
+        });
+        let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("pair terms"),
+        });
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("pair terms"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &bind, &[]);
+            pass.dispatch_workgroups(gx, gy, 1);
+        }
+        let acc_bytes = (n * 16) as u64;
+        enc.copy_buffer_to_buffer(&b.out_acc, 0, &b.read, 0, acc_bytes);
+        enc.copy_buffer_to_buffer(&b.out_nu, 0, &b.read, acc_bytes, (n * 4) as u64);
+        queue.submit([enc.finish()]);
+        let slice = b.read.slice(0..acc_bytes + (n * 4) as u64);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| SphError::Unstable(format!("GPU poll: {e}")))?;
+        rx.recv()
+            .map_err(|e| SphError::Unstable(format!("GPU read-back: {e}")))?
+            .map_err(|e| SphError::Unstable(format!("GPU read-back: {e}")))?;
+        {
+            let data = slice
+                .get_mapped_range()
+                .map_err(|e| SphError::Unstable(format!("GPU read-back: {e}")))?;
+            let acc: &[[f32; 4]] = bytemuck::cast_slice(&data[..acc_bytes as usize]);
+            let nu: &[f32] = bytemuck::cast_slice(&data[acc_bytes as usize..]);
+            for (i, o) in out.iter_mut().enumerate() {
+                let a = acc[i];
+                *o = PairSums {
+                    acc: [a[0], a[1], a[2]],
+                    drho: a[3],
+                    nu: nu[i],
+                };
+            }
+        }
+        b.read.unmap();
+        Ok(())
+    }
+}

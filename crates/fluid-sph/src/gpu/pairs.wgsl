@@ -1,0 +1,156 @@
+// The pair terms of the WCSPH right-hand side, one invocation per target entry of the
+// sorted view: the same gather loop as the CPU backend (cpu/pairs.rs) — continuity,
+// density diffusion (Molteni or Fourtakas, fluid neighbours of fluid targets only),
+// momentum with Monaghan's artificial viscosity, and ν of eq. (13). Positions are f32
+// offsets from the lower corner of each particle's cell, so large domains keep their
+// accuracy. No atomics: every target sums its own neighbours (deterministic).
+
+struct Params {
+    h: f32,
+    inv_h: f32,
+    gc: f32,
+    eta2: f32,
+    alpha: f32,
+    diffusion: f32,
+    hydrostatic: f32,
+    cell: f32,
+    support2: f32,
+    radius: i32,
+    nx: u32,
+    ny: u32,
+    nz: u32,
+    entries: u32,
+    n_real: u32,
+    row_width: u32,
+}
+
+@group(0) @binding(0) var<uniform> P: Params;
+// (ox, oy, oz, cell x as f32)
+@group(0) @binding(1) var<storage, read> posc: array<vec4<f32>>;
+// (vx, vy, vz, rho)
+@group(0) @binding(2) var<storage, read> velr: array<vec4<f32>>;
+// (P/ρ², c, mass, volume)
+@group(0) @binding(3) var<storage, read> props: array<vec4<f32>>;
+// (cell x, cell y, cell z, kind: 0 fluid, 1 wall, 2 body; + 4 if a ghost)
+@group(0) @binding(4) var<storage, read> cells: array<vec4<u32>>;
+@group(0) @binding(5) var<storage, read> key_start: array<u32>;
+// (ax, ay, az, dρ/dt)
+@group(0) @binding(6) var<storage, read_write> out_acc: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> out_nu: array<f32>;
+
+fn key(x: u32, y: u32, z: u32, boundary: u32) -> u32 {
+    return ((z * P.ny + y) * 2u + boundary) * P.nx + x;
+}
+
+struct Sums {
+    cont: f32,
+    ax: f32,
+    ay: f32,
+    az: f32,
+    diff: f32,
+    nu: f32,
+}
+
+fn row(
+    s: ptr<function, Sums>,
+    first: u32,
+    last: u32,
+    t_o: vec4<f32>,
+    t_v: vec4<f32>,
+    t_p: vec4<f32>,
+    by: f32,
+    bz: f32,
+    mom: bool,
+    diff: bool,
+) {
+    for (var j = first; j < last; j++) {
+        let o = posc[j];
+        let rx = (t_o.x - o.x) + (t_o.w - o.w) * P.cell;
+        let ry = by - o.y;
+        let rz = bz - o.z;
+        let r2 = rx * rx + ry * ry + rz * rz;
+        if r2 >= P.support2 {
+            continue;
+        }
+        let v = velr[j];
+        let pr = props[j];
+        let q = sqrt(r2) * P.inv_h;
+        let w = max(1.0 - 0.5 * q, 0.0);
+        let fac = P.gc * w * w * w;
+        let dvx = t_v.x - v.x;
+        let dvy = t_v.y - v.y;
+        let dvz = t_v.z - v.z;
+        let vdr = dvx * rx + dvy * ry + dvz * rz;
+        let inv = 1.0 / (r2 + P.eta2);
+        (*s).cont += pr.w * fac * vdr;
+        if mom {
+            let mu = P.h * min(vdr, 0.0) * inv;
+            let pi = -P.alpha * (t_p.y + pr.y) * mu / (t_v.w + v.w);
+            let coef = pr.z * (t_p.x + pr.x + pi) * fac;
+            (*s).ax -= coef * rx;
+            (*s).ay -= coef * ry;
+            (*s).az -= coef * rz;
+            var nu = abs(P.h * vdr * inv);
+            if w <= 0.0 {
+                nu = 0.0;
+            }
+            (*s).nu = max((*s).nu, nu);
+        }
+        if diff {
+            (*s).diff += (v.w - t_v.w - P.hydrostatic * rz) * (-fac) * r2 * inv * pr.w;
+        }
+    }
+}
+
+@compute @workgroup_size(64)
+fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.y * P.row_width + gid.x;
+    if i >= P.entries {
+        return;
+    }
+    let m = cells[i];
+    if m.w >= 4u {
+        // a ghost: its sums are not used
+        out_acc[i] = vec4<f32>(0.0);
+        out_nu[i] = 0.0;
+        return;
+    }
+    let kind = m.w;
+    let t_o = posc[i];
+    let t_v = velr[i];
+    let t_p = props[i];
+    var s = Sums(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let r = P.radius;
+    let with_diff = P.diffusion != 0.0 && kind == 0u;
+    for (var dz = -r; dz <= r; dz++) {
+        let z = i32(m.z) + dz;
+        if z < 0 || z >= i32(P.nz) {
+            continue;
+        }
+        for (var dy = -r; dy <= r; dy++) {
+            let y = i32(m.y) + dy;
+            if y < 0 || y >= i32(P.ny) {
+                continue;
+            }
+            let by = t_o.y - f32(dy) * P.cell;
+            let bz = t_o.z - f32(dz) * P.cell;
+            let x0 = u32(max(i32(m.x) - r, 0));
+            let x1 = u32(min(i32(m.x) + r, i32(P.nx) - 1));
+            // fluid sources
+            let fa = key_start[key(x0, u32(y), u32(z), 0u)];
+            let fb = key_start[key(x1, u32(y), u32(z), 0u) + 1u];
+            row(&s, fa, fb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff);
+            if kind == 0u {
+                let ba = key_start[key(x0, u32(y), u32(z), 1u)];
+                let bb = key_start[key(x1, u32(y), u32(z), 1u) + 1u];
+                row(&s, ba, bb, t_o, t_v, t_p, by, bz, true, false);
+            }
+        }
+    }
+    var drho = t_v.w * s.cont;
+    if kind == 0u {
+        drho += P.diffusion * s.diff;
+    }
+    out_acc[i] = vec4<f32>(s.ax, s.ay, s.az, drho);
+    out_nu[i] = s.nu;
+}
