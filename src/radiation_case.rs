@@ -35,12 +35,8 @@ impl RadiationCase {
         let spec = case.radiation.clone().context(
             "the case has no [radiation] table (modes, frequencies, amplitude, [radiation.tank])",
         )?;
-        let h = case.hull()?;
         let water = case.water()?;
-        let mut scheme = case.fluid()?.clone();
-        scheme.density = water.density;
-        scheme.gravity = water.gravity;
-        scheme.validate().map_err(anyhow::Error::from)?;
+        let scheme = case.scheme_with_water()?;
         let (modes, kinematics) = if spec.section_layers.is_some() {
             if spec.modes.iter().any(|m| m != "heave") {
                 bail!(
@@ -55,12 +51,7 @@ impl RadiationCase {
         };
         let names: Vec<String> = modes.iter().map(|m| m.name.clone()).collect();
         spec.validate(&names).map_err(anyhow::Error::from)?;
-        let hull = BoxHull {
-            length: h.length,
-            breadth: h.breadth,
-            depth: h.depth,
-            draft: h.draft,
-        };
+        let hull = case.box_hull()?;
         coupling::geometry::validate_design(&spec.tank, &hull).map_err(anyhow::Error::from)?;
         Ok(Self {
             spec,

@@ -171,6 +171,27 @@ impl Case {
             .unwrap_or_default()
     }
 
+    /// The `[fluid]` scheme with ρ₀ and g from `[water]`, validated.
+    pub fn scheme_with_water(&self) -> Result<fluid_sph::SchemeSpec> {
+        let water = self.water()?;
+        let mut scheme = self.fluid()?.clone();
+        scheme.density = water.density;
+        scheme.gravity = water.gravity;
+        scheme.validate().map_err(anyhow::Error::from)?;
+        Ok(scheme)
+    }
+
+    /// The `[hull]` as the coupling crate's box hull.
+    pub fn box_hull(&self) -> Result<coupling::BoxHull> {
+        let h = self.hull()?;
+        Ok(coupling::BoxHull {
+            length: h.length,
+            breadth: h.breadth,
+            depth: h.depth,
+            draft: h.draft,
+        })
+    }
+
     /// The `[water]` table, or its defaults when absent.
     pub fn water(&self) -> Result<WaterSpec> {
         let w = self.water.clone().unwrap_or_default();

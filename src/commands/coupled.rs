@@ -17,7 +17,7 @@ use crate::plot::{Chart, Series, Style, write_chart};
 use crate::runner::{RunPlan, Runner, SavedDriver};
 use coupling::coupled::{Decay, decay};
 use coupling::modal::Work;
-use coupling::{BoxHull, CoupledSpec, ModalDof, ModalStructure, TankLayout};
+use coupling::{CoupledSpec, ModalDof, ModalStructure, TankLayout};
 use fluid_sph::{BodyDriver, Kind, Kinematics, Simulation};
 use modes::Mode;
 
@@ -104,19 +104,10 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
     let spec: CoupledSpec = case.coupled.clone().context(
         "the case has no [coupled] table (modes, duration, design_omega, [coupled.tank])",
     )?;
-    let h = case.hull()?;
     let water = case.water()?;
-    let mut scheme = case.fluid()?.clone();
-    scheme.density = water.density;
-    scheme.gravity = water.gravity;
-    scheme.validate().map_err(anyhow::Error::from)?;
+    let scheme = case.scheme_with_water()?;
     let g = water.gravity;
-    let hull = BoxHull {
-        length: h.length,
-        breadth: h.breadth,
-        depth: h.depth,
-        draft: h.draft,
-    };
+    let hull = case.box_hull()?;
     coupling::geometry::validate_design(&spec.tank, &hull).map_err(anyhow::Error::from)?;
 
     // modes, generalised mass and stiffness, weight

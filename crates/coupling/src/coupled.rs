@@ -167,19 +167,10 @@ impl CoupledSpec {
             }
             (None, None) => {}
         }
-        for (k, v) in [
+        crate::check_intervals(&[
             ("coupled.vtk_interval", self.vtk_interval),
             ("coupled.checkpoint_interval", self.checkpoint_interval),
-        ] {
-            if let Some(v) = v
-                && !(v.is_finite() && v > 0.0)
-            {
-                return Err(CouplingError::invalid(
-                    k,
-                    format!("must be a positive time in seconds (got {v})"),
-                ));
-            }
-        }
+        ])?;
         Ok(())
     }
 }

@@ -46,6 +46,21 @@ pub enum CouplingError {
     Fluid(#[from] fluid_sph::SphError),
 }
 
+/// Checks optional output intervals (s): each must be positive and finite when given.
+pub(crate) fn check_intervals(items: &[(&str, Option<f64>)]) -> Result<(), CouplingError> {
+    for (k, v) in items {
+        if let Some(v) = v
+            && !(v.is_finite() && *v > 0.0)
+        {
+            return Err(CouplingError::invalid(
+                *k,
+                format!("must be a positive time in seconds (got {v})"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl CouplingError {
     /// An `Invalid` error.
     pub fn invalid(key: impl Into<String>, reason: impl Into<String>) -> Self {

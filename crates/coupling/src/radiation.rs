@@ -109,19 +109,10 @@ impl RadiationSpec {
                 format!("must be between 1 and 16 (got {n})"),
             ));
         }
-        for (k, v) in [
+        crate::check_intervals(&[
             ("radiation.vtk_interval", self.vtk_interval),
             ("radiation.checkpoint_interval", self.checkpoint_interval),
-        ] {
-            if let Some(v) = v
-                && !(v.is_finite() && v > 0.0)
-            {
-                return Err(CouplingError::invalid(
-                    k,
-                    format!("must be a positive time in seconds (got {v})"),
-                ));
-            }
-        }
+        ])?;
         for (i, m) in self.modes.iter().enumerate() {
             if !mode_names.contains(m) {
                 return Err(CouplingError::invalid(
