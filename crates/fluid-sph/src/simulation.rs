@@ -168,6 +168,10 @@ impl Simulation {
         let gpu = crate::gpu::GpuContext::for_backend(setup.scheme.backend)?
             .map(crate::gpu::pairs::GpuPairs::new)
             .transpose()?;
+        if let Some(g) = &gpu {
+            // up front, for the real particles (ghosts add to this at each evaluation)
+            g.check_limits(parts.len())?;
+        }
         Ok(Self {
             scheme: setup.scheme,
             constants,

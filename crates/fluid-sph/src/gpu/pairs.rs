@@ -126,8 +126,9 @@ impl GpuPairs {
     /// Bytes per view entry on the GPU (inputs and outputs).
     pub const BYTES_PER_ENTRY: usize = 4 * 16 + 16 + 4;
 
-    /// Refuses a view larger than the adapter's binding and buffer limits, naming them.
-    fn check_limits(&self, entries: usize) -> Result<(), SphError> {
+    /// Refuses a view of `entries` particles and ghosts larger than the adapter's
+    /// binding and buffer limits, with the numbers.
+    pub fn check_limits(&self, entries: usize) -> Result<(), SphError> {
         let l = &self.ctx.limits;
         let need = entries as u64 * 16;
         let binding = l.max_storage_buffer_binding_size;
