@@ -91,7 +91,8 @@ pub struct CoupledSummary {
     pub buoyancy: f64,
     /// Structural energy at the end minus at the start (J).
     pub energy_change: f64,
-    /// Work by fluid, gravity and external forces, less structural damping (J).
+    /// Work by fluid, gravity, external forces and the added-mass stabilisation's
+    /// lagged term, less structural damping (J).
     pub work_balance: f64,
     /// Particles, steps.
     pub particles: usize,
@@ -236,6 +237,7 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
             "work_weight",
             "work_external",
             "work_damping",
+            "work_added_mass_correction",
         ]
         .map(String::from),
     );
@@ -289,7 +291,14 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
             row.extend([*q, *qd, *fr]);
         }
         let w = s.work();
-        row.extend([s.energy(), w.fluid, w.weight, w.external, w.damping]);
+        row.extend([
+            s.energy(),
+            w.fluid,
+            w.weight,
+            w.external,
+            w.damping,
+            w.added_mass_correction,
+        ]);
         rec.row(0, &row)
     });
     result?;
@@ -327,7 +336,8 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
     let last = |c: usize| table[c].last().copied().unwrap_or(0.0);
     let nm = dofs_copy.len();
     let energy_change = last(1 + 3 * nm) - e0;
-    let work_balance = last(2 + 3 * nm) + last(3 + 3 * nm) + last(4 + 3 * nm) - last(5 + 3 * nm);
+    let work_balance = last(2 + 3 * nm) + last(3 + 3 * nm) + last(4 + 3 * nm) - last(5 + 3 * nm)
+        + last(6 + 3 * nm);
     let report = CoupledSummary {
         modes: modes_out,
         weight: st.total_weight,
@@ -377,7 +387,7 @@ fn print_summary(r: &CoupledSummary) {
         );
     }
     println!(
-        "energy: structural change {:.5e} J, work by fluid + gravity + forcing − damping {:.5e} J",
+        "energy: structural change {:.5e} J, work by fluid + gravity + forcing + stabilisation − damping {:.5e} J",
         r.energy_change, r.work_balance
     );
 }

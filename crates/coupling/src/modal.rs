@@ -110,7 +110,7 @@ pub struct ModalStructure {
 /// Work done on the structure since the start, summed over the modes (J): by the
 /// fluid, by gravity and the external forces, and dissipated by structural damping.
 /// With the trapezoidal corrector, energy(t) − energy(0) = fluid + weight + external
-/// − damping − added-mass correction exactly, up to round-off.
+/// − damping + added-mass correction exactly, up to round-off.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Work {
     /// ∫ F q̇ dt.
@@ -121,7 +121,8 @@ pub struct Work {
     pub external: f64,
     /// ∫ c q̇² dt.
     pub damping: f64,
-    /// ∫ m_a (q̈_{n−½} − q̈_{n+½}) q̇ dt, the stabilisation's (zero at steady state).
+    /// ∫ m_a (q̈_{n−1} − q̈_n) q̇ dt, the work of the stabilisation's lagged term
+    /// (small when the acceleration varies slowly).
     pub added_mass_correction: f64,
 }
 
@@ -401,6 +402,7 @@ mod tests {
     fn energy_equals_the_work_done_on_the_structure() {
         let mut d = dof(3.0, 70.0);
         d.damping = 0.4;
+        d.added_mass_estimate = 1.5;
         d.weight = -5.0;
         d.forcing = Some(HarmonicForce {
             amplitude: 2.0,
@@ -410,7 +412,8 @@ mod tests {
         let e0 = s.energy();
         crossings(&mut s, 1e-3, 10_000, |t, q| -3.0 * q + (7.0 * t).cos());
         let w = s.work();
-        let balance = w.fluid + w.weight + w.external - w.damping - w.added_mass_correction;
+        let balance = w.fluid + w.weight + w.external - w.damping + w.added_mass_correction;
+        assert!(w.added_mass_correction != 0.0);
         let scale = w.fluid.abs() + w.external.abs() + w.damping.abs() + e0;
         assert!(((s.energy() - e0) - balance).abs() < 1e-9 * scale);
         assert!(w.damping > 0.0 && w.fluid.abs() > 0.0);
