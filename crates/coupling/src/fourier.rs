@@ -8,7 +8,9 @@
 //!
 //! (The paper's eq. 20 omits q_a and its eq. 21 has ω² where ω belongs.) A constant in
 //! F integrates to zero over a period, but the hydrostatic restoring force −C q, in
-//! phase with sin ωt, would add C/ω² to A: it must be removed before the analysis.
+//! phase with sin ωt, would add C/ω² to A: it must be removed before the analysis. A
+//! linear drift of F within a window would leak into A; each window is therefore fitted
+//! with a constant and a trend as well (see [`window_coefficients`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -42,6 +44,12 @@ fn integrate(t: &[f64], f: &[f64], a: f64, b: f64, g: impl Fn(f64) -> f64) -> f6
 }
 
 /// A and B from the one-period window centred at `centre`.
+///
+/// The window's force is fitted by least squares with a + d (t − t_c) + s sin ωt +
+/// c cos ωt, so a constant and a linear drift (a settling static force, a slow seiche)
+/// are removed with it; then A = s / (ω² q_a) and B = −c / (ω q_a). For a force without
+/// a trend the fitted d is zero and this is exactly the Fourier formula
+/// A = 2/(T ω² q_a) ∫ F sin ωt dt, B = −2/(T ω q_a) ∫ F cos ωt dt.
 pub fn window_coefficients(
     t: &[f64],
     f: &[f64],
@@ -51,11 +59,22 @@ pub fn window_coefficients(
 ) -> (f64, f64) {
     let period = 2.0 * std::f64::consts::PI / omega;
     let (a, b) = (centre - 0.5 * period, centre + 0.5 * period);
-    let s = integrate(t, f, a, b, |x| (omega * x).sin());
-    let c = integrate(t, f, a, b, |x| (omega * x).cos());
+    let r_s = integrate(t, f, a, b, |x| (omega * x).sin());
+    let r_c = integrate(t, f, a, b, |x| (omega * x).cos());
+    let r_t = integrate(t, f, a, b, |x| x - centre);
+    // Gram matrix of (t − t_c, sin, cos) over one period (the constant is orthogonal
+    // to all three): ∫τ² = T³/12, ∫sin² = ∫cos² = T/2, ∫τ sin = T cos(ωt_c)/ω,
+    // ∫τ cos = −T sin(ωt_c)/ω, ∫sin cos = 0.
+    let tt = period;
+    let p = tt * (omega * centre).cos() / omega;
+    let q = -tt * (omega * centre).sin() / omega;
+    let d =
+        (r_t - 2.0 / tt * (p * r_s + q * r_c)) / (tt.powi(3) / 12.0 - 2.0 * (p * p + q * q) / tt);
+    let sin_coef = 2.0 / tt * (r_s - p * d);
+    let cos_coef = 2.0 / tt * (r_c - q * d);
     (
-        2.0 * s / (period * omega * omega * amplitude),
-        -2.0 * c / (period * omega * amplitude),
+        sin_coef / (omega * omega * amplitude),
+        -cos_coef / (omega * amplitude),
     )
 }
 

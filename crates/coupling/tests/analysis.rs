@@ -80,6 +80,33 @@ fn recovers_added_mass_and_damping_from_a_synthetic_force() {
     )
     .unwrap();
     assert!(((raw.added_mass - a) - (-c / (omega * omega))).abs() < 1e-5 * a);
+    // a drifting static force (settling) leaves A and B unchanged: each window removes
+    // its trend
+    let drift = 0.02 * amplitude / period;
+    let drifting: Vec<f64> = dynamic[0]
+        .iter()
+        .zip(&history.t)
+        .map(|(f, ti)| f + drift * ti)
+        .collect();
+    let d = estimate(
+        &history.t,
+        &drifting,
+        omega,
+        qa,
+        2.0 * period,
+        28.0 * period,
+    )
+    .unwrap();
+    assert!(
+        (d.added_mass - a).abs() < 1e-6 * a,
+        "A = {} with drift",
+        d.added_mass
+    );
+    assert!(
+        (d.damping - b).abs() < 1e-6 * b,
+        "B = {} with drift",
+        d.damping
+    );
     // the first harmonic of a pure sine
     let y: Vec<f64> = t
         .iter()
