@@ -44,6 +44,36 @@ fn apply_backend(case: &mut Case, backend: &Option<String>) -> anyhow::Result<()
     Ok(())
 }
 
+/// What every run command takes: where to write, whether to resume, progress, threads.
+#[derive(clap::Args)]
+struct RunArgs {
+    /// Output folder [out/<case name>].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Continue from the checkpoint in the output folder.
+    #[arg(long)]
+    resume: bool,
+    /// No progress display.
+    #[arg(long)]
+    quiet: bool,
+    /// Worker threads [all cores].
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+/// Loads a case for a run command: threads set, `--backend` applied, output folder.
+fn prepare_run(
+    path: &std::path::Path,
+    run: &RunArgs,
+    backend: &Option<String>,
+) -> anyhow::Result<(Case, PathBuf)> {
+    set_threads(run.threads)?;
+    let mut case = Case::load(path)?;
+    apply_backend(&mut case, backend)?;
+    let out = run.out.clone().unwrap_or_else(|| default_out(&case));
+    Ok((case, out))
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Dry modes of the hull girder: frequencies, shapes, polynomial fits,
@@ -63,18 +93,8 @@ enum Command {
     Simulate {
         /// Case file with [fluid], [run] and [tank]/[[blocks]] or [particles].
         case: PathBuf,
-        /// Output folder [out/<case name>].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Continue from the checkpoint in the output folder.
-        #[arg(long)]
-        resume: bool,
-        /// No progress display.
-        #[arg(long)]
-        quiet: bool,
-        /// Worker threads [all cores].
-        #[arg(long)]
-        threads: Option<usize>,
+        #[command(flatten)]
+        run: RunArgs,
     },
     /// One forced-oscillation radiation run: one mode at one frequency of the case's sweep.
     Run {
@@ -86,18 +106,8 @@ enum Command {
         /// Frequency (rad/s), one of radiation.frequencies.
         #[arg(long)]
         omega: f64,
-        /// Output folder [out/<case name>]; the job writes into <out>/<mode>-w<omega>/.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Continue from the job's checkpoint.
-        #[arg(long)]
-        resume: bool,
-        /// No progress display.
-        #[arg(long)]
-        quiet: bool,
-        /// Worker threads [all cores].
-        #[arg(long)]
-        threads: Option<usize>,
+        #[command(flatten)]
+        run: RunArgs,
     },
     /// The main job: every (mode, frequency) of the case, then coefficients.csv,
     /// coefficients.1 and plots. Without a case, a small built-in default (a heaving
@@ -124,18 +134,8 @@ enum Command {
         /// Case file with [hull], [fluid], [coupled] (and [beam], [modes] unless a
         /// section run).
         case: PathBuf,
-        /// Output folder [out/<case name>].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Continue from the checkpoint in the output folder.
-        #[arg(long)]
-        resume: bool,
-        /// No progress display.
-        #[arg(long)]
-        quiet: bool,
-        /// Worker threads [all cores].
-        #[arg(long)]
-        threads: Option<usize>,
+        #[command(flatten)]
+        run: RunArgs,
     },
     /// Prints the derived run parameters of every job of a case and refuses an
     /// inconsistent one.
@@ -260,33 +260,18 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let out = out.unwrap_or_else(|| default_out(&case));
             commands::modes::run(&case, &out, json)?;
         }
-        Command::Simulate {
-            case,
-            out,
-            resume,
-            quiet,
-            threads,
-        } => {
-            set_threads(threads)?;
-            let mut case = Case::load(&case)?;
-            apply_backend(&mut case, &backend)?;
-            let out = out.unwrap_or_else(|| default_out(&case));
-            commands::simulate::run(&case, &out, resume, quiet)?;
+        Command::Simulate { case, run } => {
+            let (case, out) = prepare_run(&case, &run, &backend)?;
+            commands::simulate::run(&case, &out, run.resume, run.quiet)?;
         }
         Command::Run {
             case,
             mode,
             omega,
-            out,
-            resume,
-            quiet,
-            threads,
+            run,
         } => {
-            set_threads(threads)?;
-            let mut case = Case::load(&case)?;
-            apply_backend(&mut case, &backend)?;
-            let out = out.unwrap_or_else(|| default_out(&case));
-            commands::radiation::run_one(&case, &mode, omega, &out, resume, quiet)?;
+            let (case, out) = prepare_run(&case, &run, &backend)?;
+            commands::radiation::run_one(&case, &mode, omega, &out, run.resume, run.quiet)?;
         }
         Command::Sweep {
             case,
@@ -310,18 +295,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             }
             commands::radiation::sweep(&loaded, case.as_deref(), &out, jobs, quiet)?;
         }
-        Command::Couple {
-            case,
-            out,
-            resume,
-            quiet,
-            threads,
-        } => {
-            set_threads(threads)?;
-            let mut case = Case::load(&case)?;
-            apply_backend(&mut case, &backend)?;
-            let out = out.unwrap_or_else(|| default_out(&case));
-            commands::coupled::run(&case, &out, resume, quiet)?;
+        Command::Couple { case, run } => {
+            let (case, out) = prepare_run(&case, &run, &backend)?;
+            commands::coupled::run(&case, &out, run.resume, run.quiet)?;
         }
         Command::Check { case } => {
             let case = Case::load(&case)?;
