@@ -82,6 +82,17 @@ fn time_backends(setup: &Setup, steps: u64, backends: &[Backend]) -> Result<()> 
                 fluid_sph::gpu::pairs::GpuPairs::BYTES_PER_ENTRY
             );
         }
+        if let Some(t) = sim.gpu_timings()
+            && t.evaluations > 0
+        {
+            let per = 1e3 / t.evaluations as f64;
+            let step = 1e3 * wall / timed as f64;
+            println!(
+                "  GPU pair stage per evaluation: pack + upload {:.2} ms, dispatch + read-back {:.2} ms (a step: {step:.2} ms, two evaluations)",
+                t.upload * per,
+                t.compute * per
+            );
+        }
         rates.push((sim.backend_name(), ps));
     }
     if rates.len() > 1 {

@@ -200,6 +200,11 @@ impl Simulation {
         }
     }
 
+    /// Time spent in the GPU pair stage so far, when it is in use.
+    pub fn gpu_timings(&self) -> Option<crate::gpu::pairs::StageTimings> {
+        self.cpu.gpu.as_ref().map(|g| g.timings())
+    }
+
     /// The particles now.
     pub fn particles(&self) -> &Particles {
         &self.parts

@@ -51,12 +51,25 @@ struct Buffers {
     read: wgpu::Buffer,
 }
 
+/// Wall-clock time spent in the stage, for profiling: packing and uploading the view,
+/// and the dispatch with its read-back.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimings {
+    /// Evaluations timed.
+    pub evaluations: u64,
+    /// Packing and uploading (s).
+    pub upload: f64,
+    /// Dispatch, wait and read-back (s).
+    pub compute: f64,
+}
+
 /// The pair-term stage: pipeline and buffers, grown as needed.
 pub struct GpuPairs {
     ctx: GpuContext,
     pipeline: wgpu::ComputePipeline,
     buffers: Option<Buffers>,
     staging: Staging,
+    timings: StageTimings,
 }
 
 #[derive(Default)]
@@ -115,12 +128,18 @@ impl GpuPairs {
             pipeline,
             buffers: None,
             staging: Staging::default(),
+            timings: StageTimings::default(),
         })
     }
 
     /// The adapter, for messages.
     pub fn adapter(&self) -> &str {
         &self.ctx.adapter
+    }
+
+    /// Time spent so far.
+    pub fn timings(&self) -> StageTimings {
+        self.timings
     }
 
     /// Bytes per view entry on the GPU (inputs and outputs).
@@ -189,6 +208,7 @@ impl GpuPairs {
             return Ok(());
         }
         self.check_limits(n)?;
+        let started = std::time::Instant::now();
         let grid = view.grid.expect("view built");
         let keys = view.key_start.len() - 1;
         self.ensure(n, keys);
@@ -288,6 +308,7 @@ impl GpuPairs {
         let acc_bytes = (n * 16) as u64;
         enc.copy_buffer_to_buffer(&b.out_acc, 0, &b.read, 0, acc_bytes);
         enc.copy_buffer_to_buffer(&b.out_nu, 0, &b.read, acc_bytes, (n * 4) as u64);
+        let uploaded = std::time::Instant::now();
         queue.submit([enc.finish()]);
         let slice = b.read.slice(0..acc_bytes + (n * 4) as u64);
         let (tx, rx) = std::sync::mpsc::channel();
@@ -316,6 +337,9 @@ impl GpuPairs {
             }
         }
         b.read.unmap();
+        self.timings.evaluations += 1;
+        self.timings.upload += (uploaded - started).as_secs_f64();
+        self.timings.compute += uploaded.elapsed().as_secs_f64();
         Ok(())
     }
 }
