@@ -128,10 +128,20 @@ pub struct TankLayout {
     pub damping_strength: Option<f64>,
 }
 
-impl TankLayout {
-    /// The 3-D barge layout: hull along x, centreline y = 0, wave and damping zones on
-    /// every side (or y ≥ 0 with `half`).
-    pub fn barge(
+/// What the barge and section layouts share: depths, zones and heights on the lattice.
+struct Vertical {
+    depth: f64,
+    draft: f64,
+    lambda: f64,
+    wave: f64,
+    damp: f64,
+    freeboard: f64,
+    wall: f64,
+    keel: f64,
+}
+
+impl Vertical {
+    fn of(
         hull: &BoxHull,
         design: &TankDesign,
         omega: f64,
@@ -142,35 +152,49 @@ impl TankLayout {
         let depth = snap(design.depth, dx);
         let draft = snap(hull.draft, dx);
         let lambda = wavelength(omega, depth, gravity);
-        let wave = snap(
-            design
-                .wave_zone
-                .unwrap_or(design.wave_zone_wavelengths * lambda),
-            dx,
-        );
-        let damp = snap(
-            design
-                .damping_zone
-                .unwrap_or(design.damping_zone_wavelengths * lambda),
-            dx,
-        );
-        let (l, b) = (snap(hull.length, dx), snap(0.5 * hull.breadth, dx));
+        let zone = |metres: Option<f64>, wavelengths: f64| {
+            snap(metres.unwrap_or(wavelengths * lambda), dx)
+        };
         let freeboard = snap(hull.depth - hull.draft, dx);
-        let wall = snap(design.wall_height.unwrap_or(freeboard), dx);
-        let side = wave + damp;
-        let keel = depth - draft;
-        let y_lo = if design.half { 0.0 } else { -(b + side) };
         Ok(Self {
-            dx,
             depth,
             draft,
-            wavelength: lambda,
-            wave_zone: wave,
-            damping_zone: damp,
+            lambda,
+            wave: zone(design.wave_zone, design.wave_zone_wavelengths),
+            damp: zone(design.damping_zone, design.damping_zone_wavelengths),
+            freeboard,
+            wall: snap(design.wall_height.unwrap_or(freeboard), dx),
+            keel: depth - draft,
+        })
+    }
+}
+
+impl TankLayout {
+    /// The 3-D barge layout: hull along x, centreline y = 0, wave and damping zones on
+    /// every side (or y ≥ 0 with `half`).
+    pub fn barge(
+        hull: &BoxHull,
+        design: &TankDesign,
+        omega: f64,
+        gravity: f64,
+        dx: f64,
+    ) -> Result<Self, CouplingError> {
+        let v = Vertical::of(hull, design, omega, gravity, dx)?;
+        let (l, b) = (snap(hull.length, dx), snap(0.5 * hull.breadth, dx));
+        let side = v.wave + v.damp;
+        let y_lo = if design.half { 0.0 } else { -(b + side) };
+        let keel = v.keel;
+        Ok(Self {
+            dx,
+            depth: v.depth,
+            draft: v.draft,
+            wavelength: v.lambda,
+            wave_zone: v.wave,
+            damping_zone: v.damp,
             tank_lo: [0.0, y_lo, 0.0],
-            tank_hi: [l + 2.0 * side, b + side, depth + wall],
+            tank_hi: [l + 2.0 * side, b + side, v.depth + v.wall],
             hull_lo: [side, if design.half { 0.0 } else { -b }, keel],
-            hull_hi: [side + l, b, keel + draft + freeboard],
+            hull_hi: [side + l, b, keel + v.draft + v.freeboard],
             hull_origin: [side, 0.0, keel],
             half: design.half,
             mirror_x: false,
@@ -192,38 +216,21 @@ impl TankLayout {
         dx: f64,
         slab_layers: usize,
     ) -> Result<Self, CouplingError> {
-        validate_design(design, hull)?;
-        let depth = snap(design.depth, dx);
-        let draft = snap(hull.draft, dx);
-        let lambda = wavelength(omega, depth, gravity);
-        let wave = snap(
-            design
-                .wave_zone
-                .unwrap_or(design.wave_zone_wavelengths * lambda),
-            dx,
-        );
-        let damp = snap(
-            design
-                .damping_zone
-                .unwrap_or(design.damping_zone_wavelengths * lambda),
-            dx,
-        );
+        let v = Vertical::of(hull, design, omega, gravity, dx)?;
         let half_b = snap(0.5 * hull.breadth, dx);
-        let freeboard = snap(hull.depth - hull.draft, dx);
-        let wall = snap(design.wall_height.unwrap_or(freeboard), dx);
         let width = slab_layers.max(1) as f64 * dx;
-        let keel = depth - draft;
+        let keel = v.keel;
         Ok(Self {
             dx,
-            depth,
-            draft,
-            wavelength: lambda,
-            wave_zone: wave,
-            damping_zone: damp,
+            depth: v.depth,
+            draft: v.draft,
+            wavelength: v.lambda,
+            wave_zone: v.wave,
+            damping_zone: v.damp,
             tank_lo: [0.0, 0.0, 0.0],
-            tank_hi: [half_b + wave + damp, width, depth + wall],
+            tank_hi: [half_b + v.wave + v.damp, width, v.depth + v.wall],
             hull_lo: [0.0, 0.0, keel],
-            hull_hi: [half_b, width, keel + draft + freeboard],
+            hull_hi: [half_b, width, keel + v.draft + v.freeboard],
             hull_origin: [0.0, 0.0, keel],
             half: false,
             mirror_x: true,
