@@ -21,7 +21,6 @@ use crate::runner::{RunPlan, Runner, SavedDriver};
 use coupling::fourier::harmonic_amplitude;
 use coupling::{Coefficient, ForceHistory, ForcedMotion, Job, JobResult, RadiationRun};
 use fluid_sph::Simulation;
-use fluid_sph::probes::FluidSnapshot;
 
 impl SavedDriver for ForcedMotion {}
 
@@ -171,12 +170,7 @@ pub fn run_job(
         rec.row(0, &row)?;
         if !probe_x.is_empty() && crossed(info.time, info.time + info.dt, probe_dt) {
             let c = &sim.constants;
-            let snap = FluidSnapshot::new(
-                sim.particles(),
-                sim.conditions(),
-                &c.eos,
-                c.kernel.support(),
-            );
+            let snap = sim.snapshot();
             let zr = [layout.depth - layout.draft, layout.depth + layout.draft];
             let mut w = vec![info.time + info.dt];
             w.extend(probe_x.iter().map(|&x| {

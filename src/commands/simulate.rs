@@ -7,7 +7,6 @@ use anyhow::Result;
 
 use crate::case::Case;
 use crate::runner::{RunPlan, Runner};
-use fluid_sph::probes::FluidSnapshot;
 use fluid_sph::{AtRest, Simulation};
 
 /// True when a sampling instant k·interval lies in (t0, t1].
@@ -78,12 +77,7 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<()> {
         let t1 = info.time + info.dt;
         if probe_dt.is_none_or(|dt| crossed(info.time, t1, dt)) {
             let c = &sim.constants;
-            let snap = FluidSnapshot::new(
-                sim.particles(),
-                sim.conditions(),
-                &c.eos,
-                c.kernel.support(),
-            );
+            let snap = sim.snapshot();
             let mut row = vec![t1];
             row.extend(
                 tables

@@ -7,7 +7,6 @@ use anyhow::Result;
 
 use crate::progress::Progress;
 use fluid_sph::cases::{DamBreak, HydrostaticTank, KOSHIZUKA_OKA, Layout, interpolate};
-use fluid_sph::probes::FluidSnapshot;
 use fluid_sph::{AtRest, DensityDiffusion, Kind, Simulation};
 
 /// Adami et al. (2012) hydrostatic tank at spacing `dx`, for `duration` seconds:
@@ -41,12 +40,7 @@ pub fn still_water(dx: f64, duration: f64, diffusion: DensityDiffusion, quiet: b
         if sim.time() >= next {
             next += 1.0;
             let c = &sim.constants;
-            let snap = FluidSnapshot::new(
-                sim.particles(),
-                sim.conditions(),
-                &c.eos,
-                c.kernel.support(),
-            );
+            let snap = sim.snapshot();
             let p = snap
                 .pressure_at(&c.kernel, [1.0, y, 0.45])
                 .unwrap_or(f64::NAN);

@@ -205,6 +205,17 @@ impl Simulation {
         self.cpu.gpu.as_ref().map(|g| g.timings())
     }
 
+    /// The fluid now, with its periodic and mirror images, for probes (pressure at a
+    /// point, free-surface elevation).
+    pub fn snapshot(&self) -> crate::probes::FluidSnapshot {
+        crate::probes::FluidSnapshot::new(
+            &self.parts,
+            &self.conditions,
+            &self.constants.eos,
+            self.constants.kernel.support(),
+        )
+    }
+
     /// The particles now.
     pub fn particles(&self) -> &Particles {
         &self.parts

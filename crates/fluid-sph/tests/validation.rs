@@ -5,7 +5,6 @@
 #![allow(clippy::needless_range_loop)]
 
 use fluid_sph::cases::{DamBreak, HydrostaticTank, KOSHIZUKA_OKA, Layout, interpolate};
-use fluid_sph::probes::FluidSnapshot;
 use fluid_sph::{AtRest, Kind, Particles, Simulation};
 
 /// Adami et al. (2012) tank, dx = 0.05 (the paper uses 0.02), one-layer periodic slab,
@@ -28,12 +27,7 @@ fn still_water_stays_hydrostatic_for_20_seconds() {
         if sim.time() >= next {
             next += 0.5;
             let c = &sim.constants;
-            let snap = FluidSnapshot::new(
-                sim.particles(),
-                sim.conditions(),
-                &c.eos,
-                c.kernel.support(),
-            );
+            let snap = sim.snapshot();
             let t = sim.time();
             let ke = sim.particles().fluid_kinetic_energy() / energy_scale;
             if t > 2.0 {
