@@ -217,7 +217,6 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
             }
         })
         .collect();
-    let dofs_copy = dofs.clone();
     let structure = Rc::new(RefCell::new(
         ModalStructure::new(dofs, layout.symmetry_factor)
             .map_err(anyhow::Error::from)?
@@ -256,14 +255,8 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
         &mut driver,
         resume,
     )?;
-    // structural energy at t = 0 (also after a resume)
-    let e0: f64 = dofs_copy
-        .iter()
-        .map(|d| {
-            let v = if d.held { 0.0 } else { d.initial_qdot };
-            0.5 * d.mass * v * v + 0.5 * d.stiffness * d.initial_q * d.initial_q
-        })
-        .sum();
+    // structural energy at the release (also after a resume)
+    let e0 = structure.borrow().initial_energy();
     let n_particles = sim.particles().len();
     if !quiet {
         println!(
@@ -312,7 +305,8 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
     let t = &table[0];
     let mut modes_out = Vec::new();
     let mut chart_series = Vec::new();
-    for (r, d) in dofs_copy.iter().enumerate() {
+    let dofs = &structure.borrow().dofs;
+    for (r, d) in dofs.iter().enumerate() {
         let q = &table[1 + 3 * r];
         let dec = if d.held {
             None
@@ -334,7 +328,7 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
         });
     }
     let last = |c: usize| table[c].last().copied().unwrap_or(0.0);
-    let nm = dofs_copy.len();
+    let nm = dofs.len();
     let energy_change = last(1 + 3 * nm) - e0;
     let work_balance = last(2 + 3 * nm) + last(3 + 3 * nm) + last(4 + 3 * nm) - last(5 + 3 * nm)
         + last(6 + 3 * nm);

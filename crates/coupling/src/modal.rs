@@ -179,11 +179,19 @@ impl ModalStructure {
         self
     }
 
+    /// q and q̇ of the initial conditions (a held mode has no velocity).
+    fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
+        let q = self.dofs.iter().map(|d| d.initial_q).collect();
+        let qdot = self
+            .dofs
+            .iter()
+            .map(|d| if d.held { 0.0 } else { d.initial_qdot })
+            .collect();
+        (q, qdot)
+    }
+
     fn release_now(&mut self) {
-        for (r, d) in self.dofs.iter().enumerate() {
-            self.q[r] = d.initial_q;
-            self.qdot[r] = if d.held { 0.0 } else { d.initial_qdot };
-        }
+        (self.q, self.qdot) = self.initial_state();
         self.released = true;
     }
 
@@ -212,9 +220,19 @@ impl ModalStructure {
 
     /// Kinetic plus strain energy Σ ½ m q̇² + ½ k q².
     pub fn energy(&self) -> f64 {
+        self.energy_of(&self.q, &self.qdot)
+    }
+
+    /// The energy of the initial conditions, which the modes have at their release.
+    pub fn initial_energy(&self) -> f64 {
+        let (q, qdot) = self.initial_state();
+        self.energy_of(&q, &qdot)
+    }
+
+    fn energy_of(&self, q: &[f64], qdot: &[f64]) -> f64 {
         self.dofs
             .iter()
-            .zip(self.q.iter().zip(&self.qdot))
+            .zip(q.iter().zip(qdot))
             .map(|(d, (q, v))| 0.5 * d.mass * v * v + 0.5 * d.stiffness * q * q)
             .sum()
     }
