@@ -2,8 +2,6 @@
 //! one invocation per entry and reads back the sums in view order, the same
 //! [`PairSums`] the CPU loop gives.
 
-use wgpu::util::DeviceExt;
-
 use super::GpuContext;
 use crate::SphError;
 use crate::cpu::pairs::{PairConstants, PairSums};
@@ -49,6 +47,8 @@ struct Buffers {
     out_acc: wgpu::Buffer,
     out_nu: wgpu::Buffer,
     read: wgpu::Buffer,
+    uniform: wgpu::Buffer,
+    bind: wgpu::BindGroup,
 }
 
 /// Wall-clock time spent in the stage, for profiling: packing and uploading the view,
@@ -173,22 +173,54 @@ impl GpuPairs {
         let d = &self.ctx.device;
         let (e, k) = (entries.next_power_of_two(), keys.next_power_of_two());
         let none = wgpu::BufferUsages::empty();
+        let posc = storage(d, "posc", e * 16, none);
+        let velr = storage(d, "velr", e * 16, none);
+        let props = storage(d, "props", e * 16, none);
+        let cells = storage(d, "cells", e * 16, none);
+        let key_start = storage(d, "key_start", (k + 1) * 4, none);
+        let out_acc = storage(d, "out_acc", e * 16, wgpu::BufferUsages::COPY_SRC);
+        let out_nu = storage(d, "out_nu", e * 4, wgpu::BufferUsages::COPY_SRC);
+        let uniform = d.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("pair params"),
+            size: std::mem::size_of::<Params>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        // the bind group lives as long as the buffers it binds
+        let layout = self.pipeline.get_bind_group_layout(0);
+        let entries: Vec<wgpu::BindGroupEntry> = [
+            &uniform, &posc, &velr, &props, &cells, &key_start, &out_acc, &out_nu,
+        ]
+        .iter()
+        .enumerate()
+        .map(|(i, buf)| wgpu::BindGroupEntry {
+            binding: i as u32,
+            resource: buf.as_entire_binding(),
+        })
+        .collect();
+        let bind = d.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("pair terms"),
+            layout: &layout,
+            entries: &entries,
+        });
         self.buffers = Some(Buffers {
             entries: e,
             keys: k,
-            posc: storage(d, "posc", e * 16, none),
-            velr: storage(d, "velr", e * 16, none),
-            props: storage(d, "props", e * 16, none),
-            cells: storage(d, "cells", e * 16, none),
-            key_start: storage(d, "key_start", (k + 1) * 4, none),
-            out_acc: storage(d, "out_acc", e * 16, wgpu::BufferUsages::COPY_SRC),
-            out_nu: storage(d, "out_nu", e * 4, wgpu::BufferUsages::COPY_SRC),
             read: d.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("read back"),
                 size: (e * 20) as u64,
                 usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }),
+            posc,
+            velr,
+            props,
+            cells,
+            key_start,
+            out_acc,
+            out_nu,
+            uniform,
+            bind,
         });
     }
 
@@ -265,34 +297,7 @@ impl GpuPairs {
         queue.write_buffer(&b.props, 0, bytemuck::cast_slice(&s.props));
         queue.write_buffer(&b.cells, 0, bytemuck::cast_slice(&s.cells));
         queue.write_buffer(&b.key_start, 0, bytemuck::cast_slice(&view.key_start));
-        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("pair params"),
-            contents: bytemuck::bytes_of(&params),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-        let layout = self.pipeline.get_bind_group_layout(0);
-        let entries: Vec<wgpu::BindGroupEntry> = [
-            &uniform,
-            &b.posc,
-            &b.velr,
-            &b.props,
-            &b.cells,
-            &b.key_start,
-            &b.out_acc,
-            &b.out_nu,
-        ]
-        .iter()
-        .enumerate()
-        .map(|(i, buf)| wgpu::BindGroupEntry {
-            binding: i as u32,
-            resource: buf.as_entire_binding(),
-        })
-        .collect();
-        let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("pair terms"),
-            layout: &layout,
-            entries: &entries,
-        });
+        queue.write_buffer(&b.uniform, 0, bytemuck::bytes_of(&params));
         let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("pair terms"),
         });
@@ -302,7 +307,7 @@ impl GpuPairs {
                 timestamp_writes: None,
             });
             pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &bind, &[]);
+            pass.set_bind_group(0, &b.bind, &[]);
             pass.dispatch_workgroups(gx, gy, 1);
         }
         let acc_bytes = (n * 16) as u64;
