@@ -106,6 +106,12 @@ pub struct SchemeSpec {
     /// Monaghan artificial viscosity α [0.01].
     #[serde(default = "d_alpha")]
     pub alpha: f64,
+    /// Kinematic viscosity ν₀ (m²/s) of a laminar viscous term besides α, in the form
+    /// of Lo & Shao (2002) that DualSPHysics calls "laminar": a_i += Σ_j m_j 4ν₀ (r·∇W)
+    /// v_ij / ((ρ_i + ρ_j)(r² + η²)). Water is 1e-6; larger values test how a result
+    /// depends on viscosity [0: none].
+    #[serde(default)]
+    pub laminar_viscosity: f64,
     /// CFL number of the variable time step (eqs. 13–14) [0.2].
     #[serde(default = "d_cfl")]
     pub cfl: f64,
@@ -153,6 +159,7 @@ impl SchemeSpec {
             density_diffusion: DensityDiffusion::default(),
             delta: d_delta(),
             alpha: d_alpha(),
+            laminar_viscosity: 0.0,
             cfl: d_cfl(),
             fixed_dt: None,
             gravity_ramp: None,
@@ -217,6 +224,12 @@ impl SchemeSpec {
             return Err(SphError::invalid(
                 "fluid.alpha",
                 format!("must lie in [0, 1] (got {})", self.alpha),
+            ));
+        }
+        if !(self.laminar_viscosity.is_finite() && self.laminar_viscosity >= 0.0) {
+            return Err(SphError::invalid(
+                "fluid.laminar_viscosity",
+                format!("must be ≥ 0 m²/s (got {})", self.laminar_viscosity),
             ));
         }
         if let Some(a) = self.shifting

@@ -295,6 +295,7 @@ impl Simulation {
             gc: c.kernel.gradient_constant(),
             eta2: c.eta2 as f32,
             alpha: self.scheme.alpha as f32,
+            laminar4: (4.0 * self.scheme.laminar_viscosity) as f32,
             diffusion: diffusion as f32,
             hydrostatic: hydrostatic as f32,
             cell: (c.kernel.support() / radius as f64) as f32,
@@ -376,7 +377,13 @@ impl Simulation {
         } else {
             cv
         };
-        self.scheme.cfl * dt_f.min(cv)
+        // the diffusive limit of an explicit viscous term, dt ≤ 0.125 h²/ν₀
+        let dt_visc = if self.scheme.laminar_viscosity > 0.0 {
+            0.125 * h * h / self.scheme.laminar_viscosity
+        } else {
+            f64::MAX
+        };
+        (self.scheme.cfl * dt_f.min(cv)).min(dt_visc)
     }
 
     fn place_body(&mut self, kin: &Kinematics) {

@@ -85,6 +85,10 @@ fn gpu_pair_terms_equal_the_cpu_ones() {
     }
     let db = DamBreak::koshizuka_oka(20, Layout::Slab { layers: 1 });
     rates_agree(db.setup(db.scheme()), 200, "dam-break slab");
+    // with the laminar viscosity large enough to matter (ν ∇²u ~ g)
+    let mut viscous = db.scheme();
+    viscous.laminar_viscosity = 1e-3;
+    rates_agree(db.setup(viscous), 200, "viscous dam-break slab");
     let tank = HydrostaticTank::adami(0.1);
     rates_agree(tank.setup(tank.scheme()), 50, "still tank");
 }

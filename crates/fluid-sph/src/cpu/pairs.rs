@@ -12,6 +12,8 @@
 //!   Molteni–Colagrossi;
 //! - momentum (eq. 7):        dv_i/dt = −Σ_j m_j (P_i/ρ_i² + P_j/ρ_j² + Π_ij) ∇_iW + g,
 //!   Π_ij = −α c̄ μ/ρ̄, μ = h min(v·r, 0)/(r² + η²) (Monaghan's artificial viscosity);
+//! - laminar viscosity (optional, Lo & Shao 2002): + Σ_j m_j 4ν₀ (r·∇_iW) v /
+//!   ((ρ_i + ρ_j)(r² + η²));
 //! - viscous time-step term:  ν_i = max_j |h v·r/(r² + η²)| (eq. 13).
 //!
 //! Fluid targets see fluid and boundary neighbours; boundary targets see fluid only
@@ -37,6 +39,8 @@ pub struct PairConstants {
     pub eta2: f32,
     /// Artificial viscosity α.
     pub alpha: f32,
+    /// 4 ν₀ of the laminar viscosity term, 0 without.
+    pub laminar4: f32,
     /// 2 δ h c₀, or 0 without diffusion.
     pub diffusion: f32,
     /// ρ₀ g / c₀² for Fourtakas, 0 for Molteni.
@@ -119,7 +123,7 @@ fn pos(x: f32) -> f32 {
 }
 
 #[inline(always)]
-fn lanes<const L: usize, const MOM: bool, const DIFF: bool>(
+fn lanes<const L: usize, const MOM: bool, const DIFF: bool, const VISC: bool>(
     t: &Target,
     by: f32,
     bz: f32,
@@ -161,6 +165,12 @@ fn lanes<const L: usize, const MOM: bool, const DIFF: bool>(
             acc.ax[l] -= coef * rx;
             acc.ay[l] -= coef * ry;
             acc.az[l] -= coef * rz;
+            if VISC {
+                let lam = s.mass[l] * k.laminar4 * r2 * fac * inv / (t.rho + s.rho[l]);
+                acc.ax[l] += lam * dvx;
+                acc.ay[l] += lam * dvy;
+                acc.az[l] += lam * dvz;
+            }
             let nu = (k.h * vdr * inv).abs();
             let nu = if w > 0.0 { nu } else { 0.0 };
             acc.nu[l] = if nu > acc.nu[l] { nu } else { acc.nu[l] };
@@ -172,7 +182,7 @@ fn lanes<const L: usize, const MOM: bool, const DIFF: bool>(
 }
 
 #[inline(always)]
-fn row<const L: usize, const MOM: bool, const DIFF: bool>(
+fn row<const L: usize, const MOM: bool, const DIFF: bool, const VISC: bool>(
     view: &View,
     range: std::ops::Range<usize>,
     t: &Target,
@@ -203,7 +213,7 @@ fn row<const L: usize, const MOM: bool, const DIFF: bool>(
             mass: arr!(view.mass),
             vol: arr!(view.vol),
         };
-        lanes::<L, MOM, DIFF>(t, by, bz, &chunk, k, acc);
+        lanes::<L, MOM, DIFF, VISC>(t, by, bz, &chunk, k, acc);
         j += L;
     }
     if j < end {
@@ -244,7 +254,7 @@ fn row<const L: usize, const MOM: bool, const DIFF: bool>(
             mass: &pad[10],
             vol: &pad[11],
         };
-        lanes::<L, MOM, DIFF>(t, by, bz, &chunk, k, acc);
+        lanes::<L, MOM, DIFF, VISC>(t, by, bz, &chunk, k, acc);
     }
 }
 
@@ -279,7 +289,11 @@ fn sums_of<const L: usize>(t: &Target, acc: &Acc<L>, k: &PairConstants) -> PairS
 
 /// Sums of one target of any kind.
 #[inline(always)]
-fn target<const L: usize, const DIFF: bool>(view: &View, i: usize, k: &PairConstants) -> PairSums {
+fn target<const L: usize, const DIFF: bool, const VISC: bool>(
+    view: &View,
+    i: usize,
+    k: &PairConstants,
+) -> PairSums {
     let t = target_of(view, i);
     let cell = view.cell[i];
     let mut acc = Acc::<L>::new();
@@ -291,12 +305,12 @@ fn target<const L: usize, const DIFF: bool>(view: &View, i: usize, k: &PairConst
             let fluid = view.row(cell, dy, dz, false);
             match kind {
                 Kind::Fluid => {
-                    row::<L, true, DIFF>(view, fluid, &t, by, bz, k, &mut acc);
+                    row::<L, true, DIFF, VISC>(view, fluid, &t, by, bz, k, &mut acc);
                     let bound = view.row(cell, dy, dz, true);
-                    row::<L, true, false>(view, bound, &t, by, bz, k, &mut acc);
+                    row::<L, true, false, VISC>(view, bound, &t, by, bz, k, &mut acc);
                 }
-                Kind::Body => row::<L, true, false>(view, fluid, &t, by, bz, k, &mut acc),
-                Kind::Wall => row::<L, false, false>(view, fluid, &t, by, bz, k, &mut acc),
+                Kind::Body => row::<L, true, false, VISC>(view, fluid, &t, by, bz, k, &mut acc),
+                Kind::Wall => row::<L, false, false, false>(view, fluid, &t, by, bz, k, &mut acc),
             }
         }
     }
@@ -311,16 +325,18 @@ fn target<const L: usize, const DIFF: bool>(view: &View, i: usize, k: &PairConst
 #[inline(always)]
 fn chunk_impl(view: &View, first: usize, out: &mut [PairSums], n_real: usize, k: &PairConstants) {
     let diffusion = k.diffusion != 0.0;
+    let viscous = k.laminar4 != 0.0;
     for (o, slot) in out.iter_mut().enumerate() {
         let i = first + o;
         if view.src[i] as usize >= n_real {
             *slot = PairSums::default();
             continue;
         }
-        *slot = if diffusion {
-            target::<LANES, true>(view, i, k)
-        } else {
-            target::<LANES, false>(view, i, k)
+        *slot = match (diffusion, viscous) {
+            (true, false) => target::<LANES, true, false>(view, i, k),
+            (false, false) => target::<LANES, false, false>(view, i, k),
+            (true, true) => target::<LANES, true, true>(view, i, k),
+            (false, true) => target::<LANES, false, true>(view, i, k),
         };
     }
 }

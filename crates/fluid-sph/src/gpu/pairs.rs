@@ -23,6 +23,7 @@ struct Params {
     gc: f32,
     eta2: f32,
     alpha: f32,
+    laminar4: f32,
     diffusion: f32,
     hydrostatic: f32,
     cell: f32,
@@ -278,6 +279,7 @@ impl GpuPairs {
             gc: k.gc,
             eta2: k.eta2,
             alpha: k.alpha,
+            laminar4: k.laminar4,
             diffusion: k.diffusion,
             hydrostatic: k.hydrostatic,
             cell: k.cell,
@@ -365,7 +367,7 @@ mod tests {
             };
         }
         let rust = fields![
-            h: Float, inv_h: Float, gc: Float, eta2: Float, alpha: Float,
+            h: Float, inv_h: Float, gc: Float, eta2: Float, alpha: Float, laminar4: Float,
             diffusion: Float, hydrostatic: Float, cell: Float, support2: Float,
             radius: Sint, nx: Uint, ny: Uint, nz: Uint, entries: Uint, n_real: Uint,
             row_width: Uint,

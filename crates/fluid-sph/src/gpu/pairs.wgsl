@@ -1,9 +1,10 @@
 // The pair terms of the WCSPH right-hand side, one invocation per target entry of the
 // sorted view: the same gather loop as the CPU backend (cpu/pairs.rs) — continuity,
 // density diffusion (Molteni or Fourtakas, fluid neighbours of fluid targets only),
-// momentum with Monaghan's artificial viscosity, and ν of eq. (13). Positions are f32
-// offsets from the lower corner of each particle's cell, so large domains keep their
-// accuracy. No atomics: every target sums its own neighbours (deterministic).
+// momentum with Monaghan's artificial viscosity and the optional laminar viscosity, and
+// ν of eq. (13). Positions are f32 offsets from the lower corner of each particle's
+// cell, so large domains keep their accuracy. No atomics: every target sums its own
+// neighbours (deterministic).
 
 struct Params {
     h: f32,
@@ -11,6 +12,8 @@ struct Params {
     gc: f32,
     eta2: f32,
     alpha: f32,
+    // 4ν₀ of the laminar viscosity, 0 without
+    laminar4: f32,
     diffusion: f32,
     hydrostatic: f32,
     cell: f32,
@@ -90,6 +93,10 @@ fn row(
             (*s).ax -= coef * rx;
             (*s).ay -= coef * ry;
             (*s).az -= coef * rz;
+            let lam = pr.z * P.laminar4 * r2 * fac * inv / (t_v.w + v.w);
+            (*s).ax += lam * dvx;
+            (*s).ay += lam * dvy;
+            (*s).az += lam * dvz;
             var nu = abs(P.h * vdr * inv);
             if w <= 0.0 {
                 nu = 0.0;
