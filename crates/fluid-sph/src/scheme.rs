@@ -20,6 +20,11 @@ pub enum DensityDiffusion {
     /// removed, so a still tank is not driven away from hydrostatic equilibrium.
     #[default]
     Fourtakas,
+    /// Antuono et al. (2010): the difference ρ_j − ρ_i less the linear part given by
+    /// renormalised density gradients, so no linear density field is diffused — the
+    /// hydrostatic one, and a gravity wave's dynamic pressure at the free surface, where
+    /// the truncated kernel makes the other two forms damp waves.
+    Antuono,
 }
 
 /// How boundary particles get their density.

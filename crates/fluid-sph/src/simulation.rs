@@ -281,14 +281,14 @@ impl Simulation {
     fn pair_constants(&self, g: f64) -> PairConstants {
         let c = &self.constants;
         let radius = self.scheme.cells_per_support;
+        let strength = 2.0 * self.scheme.delta * c.h * c.eos.c0;
         let (diffusion, hydrostatic) = match self.scheme.density_diffusion {
             DensityDiffusion::None => (0.0, 0.0),
-            DensityDiffusion::Molteni => (2.0 * self.scheme.delta * c.h * c.eos.c0, 0.0),
-            DensityDiffusion::Fourtakas => (
-                2.0 * self.scheme.delta * c.h * c.eos.c0,
-                c.eos.rho0 * g / (c.eos.c0 * c.eos.c0),
-            ),
+            DensityDiffusion::Molteni | DensityDiffusion::Antuono => (strength, 0.0),
+            DensityDiffusion::Fourtakas => (strength, c.eos.rho0 * g / (c.eos.c0 * c.eos.c0)),
         };
+        let gradient_diffusion =
+            self.scheme.density_diffusion == DensityDiffusion::Antuono && self.scheme.delta > 0.0;
         PairConstants {
             h: c.h as f32,
             inv_h: (1.0 / c.h) as f32,
@@ -298,6 +298,7 @@ impl Simulation {
             laminar4: (4.0 * self.scheme.laminar_viscosity) as f32,
             diffusion: diffusion as f32,
             hydrostatic: hydrostatic as f32,
+            gradient_diffusion,
             cell: (c.kernel.support() / radius as f64) as f32,
             radius: radius as i32,
             support2: (4.0 * c.h * c.h) as f32,
@@ -320,7 +321,7 @@ impl Simulation {
             &self.parts,
             &self.conditions,
             &self.constants.eos,
-            self.constants.kernel.support(),
+            &self.constants.kernel,
             &k,
             mdbc,
             &mut self.rhs,

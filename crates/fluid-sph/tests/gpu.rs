@@ -89,6 +89,10 @@ fn gpu_pair_terms_equal_the_cpu_ones() {
     let mut viscous = db.scheme();
     viscous.laminar_viscosity = 1e-3;
     rates_agree(db.setup(viscous), 200, "viscous dam-break slab");
+    // Antuono's diffusion: the host's renormalised density gradients travel to the GPU
+    let mut antuono = db.scheme();
+    antuono.density_diffusion = fluid_sph::DensityDiffusion::Antuono;
+    rates_agree(db.setup(antuono), 200, "dam-break slab, Antuono diffusion");
     let tank = HydrostaticTank::adami(0.1);
     rates_agree(tank.setup(tank.scheme()), 50, "still tank");
 }

@@ -1,5 +1,6 @@
 //! The CPU backend: right-hand-side evaluations with rayon over the sorted view.
 
+pub mod density_gradient;
 pub mod mdbc;
 pub mod pairs;
 pub mod shifting;
@@ -41,6 +42,7 @@ pub struct CpuEvaluator {
     sums: Vec<PairSums>,
     /// mDBC densities of the last evaluation by master index (NaN where not used).
     pub boundary_rho: Vec<f64>,
+    gradients: Vec<[f32; 3]>,
     /// The GPU pair-term stage, when the GPU backend was chosen: the same sums over
     /// the same view, evaluated by wgpu instead of rayon.
     pub gpu: Option<crate::gpu::pairs::GpuPairs>,
@@ -75,14 +77,19 @@ impl CpuEvaluator {
         parts: &Particles,
         conditions: &[DomainCondition],
         eos: &Tait,
-        support: f64,
+        kernel: &Wendland,
         k: &PairConstants,
         mdbc: Option<MdbcSettings>,
         out: &mut Rhs,
     ) -> Result<(), SphError> {
-        self.ghosts = make_ghosts(conditions, &parts.pos, support);
-        self.view
-            .build(parts, &self.ghosts, eos, support, k.radius as usize)?;
+        self.ghosts = make_ghosts(conditions, &parts.pos, kernel.support());
+        self.view.build(
+            parts,
+            &self.ghosts,
+            eos,
+            kernel.support(),
+            k.radius as usize,
+        )?;
         if let Some(m) = mdbc {
             mdbc::ghost_densities(&self.view, parts, &m.kernel, m.rho0, &mut self.boundary_rho);
             if let Some(f) = m.floor {
@@ -100,6 +107,16 @@ impl CpuEvaluator {
             self.boundary_rho.clear();
         }
         let n = parts.len();
+        if k.gradient_diffusion {
+            density_gradient::renormalised_gradients(
+                &self.view,
+                n,
+                &self.ghosts,
+                kernel,
+                &mut self.gradients,
+            );
+            self.view.set_density_gradients(&self.gradients);
+        }
         let view = &self.view;
         if let Some(gpu) = self.gpu.as_mut() {
             gpu.evaluate(view, n, k, &mut self.sums)?;
@@ -134,6 +151,7 @@ impl CpuEvaluator {
         self.view.memory_bytes()
             + self.ghosts.capacity() * std::mem::size_of::<Ghost>()
             + self.sums.capacity() * std::mem::size_of::<PairSums>()
+            + self.gradients.capacity() * std::mem::size_of::<[f32; 3]>()
     }
 
     /// Master order that sorts particles by cell, from the last evaluation (real

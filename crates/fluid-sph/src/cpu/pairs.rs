@@ -9,7 +9,8 @@
 //! - density diffusion:       + 2δ h c₀ Σ_j (ρ_j − ρ_i − ρ^H_ji) (−F) r²/(r² + η²) V_j,
 //!   fluid neighbours only; ρ^H_ji = (ρ₀ g / c₀²) (z_i − z_j) for Fourtakas et al.
 //!   (2019), the first-order form of their hydrostatic density difference, 0 for
-//!   Molteni–Colagrossi;
+//!   Molteni–Colagrossi; for Antuono et al. (2010) ρ^H_ji = ½(⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·(x_j − x_i)
+//!   with the renormalised gradients of [`crate::cpu::density_gradient`];
 //! - momentum (eq. 7):        dv_i/dt = −Σ_j m_j (P_i/ρ_i² + P_j/ρ_j² + Π_ij) ∇_iW + g,
 //!   Π_ij = −α c̄ μ/ρ̄, μ = h min(v·r, 0)/(r² + η²) (Monaghan's artificial viscosity);
 //! - laminar viscosity (optional, Lo & Shao 2002): + Σ_j m_j 4ν₀ (r·∇_iW) v /
@@ -43,8 +44,10 @@ pub struct PairConstants {
     pub laminar4: f32,
     /// 2 δ h c₀, or 0 without diffusion.
     pub diffusion: f32,
-    /// ρ₀ g / c₀² for Fourtakas, 0 for Molteni.
+    /// ρ₀ g / c₀² for Fourtakas, 0 for Molteni and Antuono.
     pub hydrostatic: f32,
+    /// Antuono's diffusion: the view carries renormalised density gradients.
+    pub gradient_diffusion: bool,
     /// Cell side.
     pub cell: f32,
     /// Stencil half-width in cells.
@@ -77,6 +80,9 @@ struct Target {
     rho: f32,
     prs: f32,
     cs: f32,
+    gx: f32,
+    gy: f32,
+    gz: f32,
 }
 
 struct Acc<const L: usize> {
@@ -115,6 +121,9 @@ struct Chunk<'a, const L: usize> {
     cs: &'a [f32; L],
     mass: &'a [f32; L],
     vol: &'a [f32; L],
+    gx: &'a [f32; L],
+    gy: &'a [f32; L],
+    gz: &'a [f32; L],
 }
 
 #[inline(always)]
@@ -123,7 +132,7 @@ fn pos(x: f32) -> f32 {
 }
 
 #[inline(always)]
-fn lanes<const L: usize, const MOM: bool, const DIFF: bool, const VISC: bool>(
+fn lanes<const L: usize, const MOM: bool, const DIFF: bool, const GRAD: bool, const VISC: bool>(
     t: &Target,
     by: f32,
     bz: f32,
@@ -176,13 +185,18 @@ fn lanes<const L: usize, const MOM: bool, const DIFF: bool, const VISC: bool>(
             acc.nu[l] = if nu > acc.nu[l] { nu } else { acc.nu[l] };
         }
         if DIFF {
-            acc.diff[l] += (s.rho[l] - t.rho - k.hydrostatic * rz) * (-fac) * r2 * inv * s.vol[l];
+            let mut psi = s.rho[l] - t.rho - k.hydrostatic * rz;
+            if GRAD {
+                psi +=
+                    0.5 * ((t.gx + s.gx[l]) * rx + (t.gy + s.gy[l]) * ry + (t.gz + s.gz[l]) * rz);
+            }
+            acc.diff[l] += psi * (-fac) * r2 * inv * s.vol[l];
         }
     }
 }
 
 #[inline(always)]
-fn row<const L: usize, const MOM: bool, const DIFF: bool, const VISC: bool>(
+fn row<const L: usize, const MOM: bool, const DIFF: bool, const GRAD: bool, const VISC: bool>(
     view: &View,
     range: std::ops::Range<usize>,
     t: &Target,
@@ -198,6 +212,7 @@ fn row<const L: usize, const MOM: bool, const DIFF: bool, const VISC: bool>(
             <&[f32; L]>::try_from(&$v[j..j + L]).expect("chunk of L")
         };
     }
+    let zero = [0.0f32; L];
     while j + L <= end {
         let chunk = Chunk {
             ox: arr!(view.ox),
@@ -212,14 +227,17 @@ fn row<const L: usize, const MOM: bool, const DIFF: bool, const VISC: bool>(
             cs: arr!(view.cs),
             mass: arr!(view.mass),
             vol: arr!(view.vol),
+            gx: if GRAD { arr!(view.gx) } else { &zero },
+            gy: if GRAD { arr!(view.gy) } else { &zero },
+            gz: if GRAD { arr!(view.gz) } else { &zero },
         };
-        lanes::<L, MOM, DIFF, VISC>(t, by, bz, &chunk, k, acc);
+        lanes::<L, MOM, DIFF, GRAD, VISC>(t, by, bz, &chunk, k, acc);
         j += L;
     }
     if j < end {
         // Pad with a dummy far away in x: its kernel weight, mass and volume are zero.
         let m = end - j;
-        let mut pad = [[0.0f32; L]; 12];
+        let mut pad = [[0.0f32; L]; 15];
         for p in pad.iter_mut() {
             *p = [0.0; L];
         }
@@ -239,6 +257,11 @@ fn row<const L: usize, const MOM: bool, const DIFF: bool, const VISC: bool>(
             pad[9][l] = view.cs[i];
             pad[10][l] = view.mass[i];
             pad[11][l] = view.vol[i];
+            if GRAD {
+                pad[12][l] = view.gx[i];
+                pad[13][l] = view.gy[i];
+                pad[14][l] = view.gz[i];
+            }
         }
         let chunk = Chunk {
             ox: &pad[0],
@@ -253,13 +276,16 @@ fn row<const L: usize, const MOM: bool, const DIFF: bool, const VISC: bool>(
             cs: &pad[9],
             mass: &pad[10],
             vol: &pad[11],
+            gx: &pad[12],
+            gy: &pad[13],
+            gz: &pad[14],
         };
-        lanes::<L, MOM, DIFF, VISC>(t, by, bz, &chunk, k, acc);
+        lanes::<L, MOM, DIFF, GRAD, VISC>(t, by, bz, &chunk, k, acc);
     }
 }
 
 #[inline(always)]
-fn target_of(view: &View, i: usize) -> Target {
+fn target_of<const GRAD: bool>(view: &View, i: usize) -> Target {
     Target {
         ox: view.ox[i],
         oy: view.oy[i],
@@ -271,6 +297,9 @@ fn target_of(view: &View, i: usize) -> Target {
         rho: view.rho[i],
         prs: view.prs[i],
         cs: view.cs[i],
+        gx: if GRAD { view.gx[i] } else { 0.0 },
+        gy: if GRAD { view.gy[i] } else { 0.0 },
+        gz: if GRAD { view.gz[i] } else { 0.0 },
     }
 }
 
@@ -289,12 +318,12 @@ fn sums_of<const L: usize>(t: &Target, acc: &Acc<L>, k: &PairConstants) -> PairS
 
 /// Sums of one target of any kind.
 #[inline(always)]
-fn target<const L: usize, const DIFF: bool, const VISC: bool>(
+fn target<const L: usize, const DIFF: bool, const GRAD: bool, const VISC: bool>(
     view: &View,
     i: usize,
     k: &PairConstants,
 ) -> PairSums {
-    let t = target_of(view, i);
+    let t = target_of::<GRAD>(view, i);
     let cell = view.cell[i];
     let mut acc = Acc::<L>::new();
     let kind = view.kind[i];
@@ -305,12 +334,16 @@ fn target<const L: usize, const DIFF: bool, const VISC: bool>(
             let fluid = view.row(cell, dy, dz, false);
             match kind {
                 Kind::Fluid => {
-                    row::<L, true, DIFF, VISC>(view, fluid, &t, by, bz, k, &mut acc);
+                    row::<L, true, DIFF, GRAD, VISC>(view, fluid, &t, by, bz, k, &mut acc);
                     let bound = view.row(cell, dy, dz, true);
-                    row::<L, true, false, VISC>(view, bound, &t, by, bz, k, &mut acc);
+                    row::<L, true, false, false, VISC>(view, bound, &t, by, bz, k, &mut acc);
                 }
-                Kind::Body => row::<L, true, false, VISC>(view, fluid, &t, by, bz, k, &mut acc),
-                Kind::Wall => row::<L, false, false, false>(view, fluid, &t, by, bz, k, &mut acc),
+                Kind::Body => {
+                    row::<L, true, false, false, VISC>(view, fluid, &t, by, bz, k, &mut acc)
+                }
+                Kind::Wall => {
+                    row::<L, false, false, false, false>(view, fluid, &t, by, bz, k, &mut acc)
+                }
             }
         }
     }
@@ -326,17 +359,20 @@ fn target<const L: usize, const DIFF: bool, const VISC: bool>(
 fn chunk_impl(view: &View, first: usize, out: &mut [PairSums], n_real: usize, k: &PairConstants) {
     let diffusion = k.diffusion != 0.0;
     let viscous = k.laminar4 != 0.0;
+    let gradient = k.gradient_diffusion;
     for (o, slot) in out.iter_mut().enumerate() {
         let i = first + o;
         if view.src[i] as usize >= n_real {
             *slot = PairSums::default();
             continue;
         }
-        *slot = match (diffusion, viscous) {
-            (true, false) => target::<LANES, true, false>(view, i, k),
-            (false, false) => target::<LANES, false, false>(view, i, k),
-            (true, true) => target::<LANES, true, true>(view, i, k),
-            (false, true) => target::<LANES, false, true>(view, i, k),
+        *slot = match (diffusion, gradient, viscous) {
+            (false, _, false) => target::<LANES, false, false, false>(view, i, k),
+            (false, _, true) => target::<LANES, false, false, true>(view, i, k),
+            (true, false, false) => target::<LANES, true, false, false>(view, i, k),
+            (true, false, true) => target::<LANES, true, false, true>(view, i, k),
+            (true, true, false) => target::<LANES, true, true, false>(view, i, k),
+            (true, true, true) => target::<LANES, true, true, true>(view, i, k),
         };
     }
 }

@@ -48,6 +48,13 @@ pub struct View {
     pub mass: Vec<f32>,
     /// Volume m/ρ.
     pub vol: Vec<f32>,
+    /// Renormalised density gradient (x, y, z components) for Antuono's diffusion;
+    /// empty otherwise.
+    pub gx: Vec<f32>,
+    /// y component.
+    pub gy: Vec<f32>,
+    /// z component.
+    pub gz: Vec<f32>,
     /// View index of each real particle.
     pub view_of: Vec<u32>,
     keys: Vec<u32>,
@@ -242,7 +249,7 @@ impl View {
             + b(&self.kind)
             + [
                 &self.ox, &self.oy, &self.oz, &self.cx, &self.vx, &self.vy, &self.vz, &self.rho,
-                &self.prs, &self.cs, &self.mass, &self.vol,
+                &self.prs, &self.cs, &self.mass, &self.vol, &self.gx, &self.gy, &self.gz,
             ]
             .iter()
             .map(|v| b(v))
@@ -273,6 +280,16 @@ impl View {
                     *vol = (m as f64 / v) as f32;
                 }
             });
+    }
+
+    /// Stores per-entry density gradients (view order) for Antuono's diffusion.
+    pub fn set_density_gradients(&mut self, g: &[[f32; 3]]) {
+        self.gx.clear();
+        self.gy.clear();
+        self.gz.clear();
+        self.gx.extend(g.iter().map(|v| v[0]));
+        self.gy.extend(g.iter().map(|v| v[1]));
+        self.gz.extend(g.iter().map(|v| v[2]));
     }
 
     /// Number of entries.

@@ -35,6 +35,7 @@ struct Params {
     entries: u32,
     n_real: u32,
     row_width: u32,
+    gradient: u32,
 }
 
 struct Buffers {
@@ -47,6 +48,8 @@ struct Buffers {
     key_start: wgpu::Buffer,
     out_acc: wgpu::Buffer,
     out_nu: wgpu::Buffer,
+    grad: wgpu::Buffer,
+    with_grad: bool,
     read: wgpu::Buffer,
     uniform: wgpu::Buffer,
     bind: wgpu::BindGroup,
@@ -79,6 +82,7 @@ struct Staging {
     velr: Vec<[f32; 4]>,
     props: Vec<[f32; 4]>,
     cells: Vec<[u32; 4]>,
+    grad: Vec<[f32; 4]>,
 }
 
 impl std::fmt::Debug for GpuPairs {
@@ -143,7 +147,8 @@ impl GpuPairs {
         self.timings
     }
 
-    /// Bytes per view entry on the GPU (inputs and outputs).
+    /// Bytes per view entry on the GPU (inputs and outputs), without Antuono's density
+    /// gradients (16 more with them).
     pub const BYTES_PER_ENTRY: usize = 4 * 16 + 16 + 4;
 
     /// Refuses a view of `entries` particles and ghosts larger than the adapter's
@@ -164,10 +169,11 @@ impl GpuPairs {
         Ok(())
     }
 
-    fn ensure(&mut self, entries: usize, keys: usize) {
+    fn ensure(&mut self, entries: usize, keys: usize, with_grad: bool) {
         if let Some(b) = &self.buffers
             && b.entries >= entries
             && b.keys >= keys
+            && (b.with_grad || !with_grad)
         {
             return;
         }
@@ -181,6 +187,8 @@ impl GpuPairs {
         let key_start = storage(d, "key_start", (k + 1) * 4, none);
         let out_acc = storage(d, "out_acc", e * 16, wgpu::BufferUsages::COPY_SRC);
         let out_nu = storage(d, "out_nu", e * 4, wgpu::BufferUsages::COPY_SRC);
+        // a placeholder unless the density gradients are used
+        let grad = storage(d, "grad", if with_grad { e * 16 } else { 16 }, none);
         let uniform = d.create_buffer(&wgpu::BufferDescriptor {
             label: Some("pair params"),
             size: std::mem::size_of::<Params>() as u64,
@@ -190,7 +198,7 @@ impl GpuPairs {
         // the bind group lives as long as the buffers it binds
         let layout = self.pipeline.get_bind_group_layout(0);
         let entries: Vec<wgpu::BindGroupEntry> = [
-            &uniform, &posc, &velr, &props, &cells, &key_start, &out_acc, &out_nu,
+            &uniform, &posc, &velr, &props, &cells, &key_start, &out_acc, &out_nu, &grad,
         ]
         .iter()
         .enumerate()
@@ -220,6 +228,8 @@ impl GpuPairs {
             key_start,
             out_acc,
             out_nu,
+            grad,
+            with_grad,
             uniform,
             bind,
         });
@@ -244,8 +254,13 @@ impl GpuPairs {
         let started = std::time::Instant::now();
         let grid = view.grid.expect("view built");
         let keys = view.key_start.len() - 1;
-        self.ensure(n, keys);
+        self.ensure(n, keys, k.gradient_diffusion);
         let s = &mut self.staging;
+        s.grad.clear();
+        if k.gradient_diffusion {
+            s.grad
+                .extend((0..n).map(|i| [view.gx[i], view.gy[i], view.gz[i], 0.0]));
+        }
         s.posc.clear();
         s.velr.clear();
         s.props.clear();
@@ -291,6 +306,7 @@ impl GpuPairs {
             entries: n as u32,
             n_real: n_real as u32,
             row_width: gx * WORKGROUP,
+            gradient: k.gradient_diffusion as u32,
         };
         let (device, queue) = (&self.ctx.device, &self.ctx.queue);
         let b = self.buffers.as_ref().expect("ensured");
@@ -299,6 +315,9 @@ impl GpuPairs {
         queue.write_buffer(&b.props, 0, bytemuck::cast_slice(&s.props));
         queue.write_buffer(&b.cells, 0, bytemuck::cast_slice(&s.cells));
         queue.write_buffer(&b.key_start, 0, bytemuck::cast_slice(&view.key_start));
+        if k.gradient_diffusion {
+            queue.write_buffer(&b.grad, 0, bytemuck::cast_slice(&s.grad));
+        }
         queue.write_buffer(&b.uniform, 0, bytemuck::bytes_of(&params));
         let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("pair terms"),
@@ -370,7 +389,7 @@ mod tests {
             h: Float, inv_h: Float, gc: Float, eta2: Float, alpha: Float, laminar4: Float,
             diffusion: Float, hydrostatic: Float, cell: Float, support2: Float,
             radius: Sint, nx: Uint, ny: Uint, nz: Uint, entries: Uint, n_real: Uint,
-            row_width: Uint,
+            row_width: Uint, gradient: Uint,
         ];
         let module = naga::front::wgsl::parse_str(SHADER).expect("the shader parses");
         let (members, span) = module

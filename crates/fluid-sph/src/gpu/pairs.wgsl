@@ -1,10 +1,10 @@
 // The pair terms of the WCSPH right-hand side, one invocation per target entry of the
 // sorted view: the same gather loop as the CPU backend (cpu/pairs.rs) — continuity,
-// density diffusion (Molteni or Fourtakas, fluid neighbours of fluid targets only),
-// momentum with Monaghan's artificial viscosity and the optional laminar viscosity, and
-// ν of eq. (13). Positions are f32 offsets from the lower corner of each particle's
-// cell, so large domains keep their accuracy. No atomics: every target sums its own
-// neighbours (deterministic).
+// density diffusion (Molteni, Fourtakas or Antuono, fluid neighbours of fluid targets
+// only), momentum with Monaghan's artificial viscosity and the optional laminar
+// viscosity, and ν of eq. (13). Positions are f32 offsets from the lower corner of each
+// particle's cell, so large domains keep their accuracy. No atomics: every target sums
+// its own neighbours (deterministic).
 
 struct Params {
     h: f32,
@@ -25,6 +25,8 @@ struct Params {
     entries: u32,
     n_real: u32,
     row_width: u32,
+    // 1: Antuono's diffusion with the renormalised density gradients in `grad`
+    gradient: u32,
 }
 
 @group(0) @binding(0) var<uniform> P: Params;
@@ -40,6 +42,8 @@ struct Params {
 // (ax, ay, az, dρ/dt)
 @group(0) @binding(6) var<storage, read_write> out_acc: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> out_nu: array<f32>;
+// (∂ρ/∂x, ∂ρ/∂y, ∂ρ/∂z, unused), only read when P.gradient == 1
+@group(0) @binding(8) var<storage, read> grad: array<vec4<f32>>;
 
 fn key(x: u32, y: u32, z: u32, boundary: u32) -> u32 {
     return ((z * P.ny + y) * 2u + boundary) * P.nx + x;
@@ -65,6 +69,7 @@ fn row(
     bz: f32,
     mom: bool,
     diff: bool,
+    t_g: vec3<f32>,
 ) {
     for (var j = first; j < last; j++) {
         let o = posc[j];
@@ -104,7 +109,12 @@ fn row(
             (*s).nu = max((*s).nu, nu);
         }
         if diff {
-            (*s).diff += (v.w - t_v.w - P.hydrostatic * rz) * (-fac) * r2 * inv * pr.w;
+            var psi = v.w - t_v.w - P.hydrostatic * rz;
+            if P.gradient == 1u {
+                let g = t_g + grad[j].xyz;
+                psi += 0.5 * (g.x * rx + g.y * ry + g.z * rz);
+            }
+            (*s).diff += psi * (-fac) * r2 * inv * pr.w;
         }
     }
 }
@@ -126,6 +136,10 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
     let t_o = posc[i];
     let t_v = velr[i];
     let t_p = props[i];
+    var t_g = vec3<f32>(0.0);
+    if P.gradient == 1u {
+        t_g = grad[i].xyz;
+    }
     var s = Sums(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     let r = P.radius;
     let with_diff = P.diffusion != 0.0 && kind == 0u;
@@ -146,11 +160,11 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
             // fluid sources
             let fa = key_start[key(x0, u32(y), u32(z), 0u)];
             let fb = key_start[key(x1, u32(y), u32(z), 0u) + 1u];
-            row(&s, fa, fb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff);
+            row(&s, fa, fb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff, t_g);
             if kind == 0u {
                 let ba = key_start[key(x0, u32(y), u32(z), 1u)];
                 let bb = key_start[key(x1, u32(y), u32(z), 1u) + 1u];
-                row(&s, ba, bb, t_o, t_v, t_p, by, bz, true, false);
+                row(&s, ba, bb, t_o, t_v, t_p, by, bz, true, false, t_g);
             }
         }
     }

@@ -1,0 +1,149 @@
+//! Renormalised density gradients for the δ-SPH diffusion of Antuono et al. (2010,
+//! Comput. Phys. Commun. 181): ⟨∇ρ⟩_i = L_i Σ_j (ρ_j − ρ_i) ∇_iW_ij V_j with
+//! L_i = [Σ_j (x_j − x_i) ⊗ ∇_iW_ij V_j]⁻¹, over fluid neighbours.
+//!
+//! The renormalisation makes the gradient exact for a linear density field even where
+//! the kernel is truncated (the free surface), so the diffusion term built on it,
+//! ψ_ij = (ρ_j − ρ_i) + ½(⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·(x_i − x_j), vanishes for any linear field —
+//! the hydrostatic one and a gravity wave's dynamic pressure near the surface alike —
+//! where Fourtakas et al.'s term removes only the hydrostatic part.
+//!
+//! Where L_i is ill-conditioned (a particle with few neighbours, spray) the gradient is
+//! set to zero, which leaves Molteni's term for that particle.
+
+use rayon::prelude::*;
+
+use crate::cpu::view::View;
+use crate::ghosts::Ghost;
+use crate::kernel::Wendland;
+use crate::particles::Kind;
+
+/// Smallest determinant of Σ (x_j − x_i) ⊗ ∇W V (1 for a full kernel on a lattice,
+/// about 0.1–0.2 with half the support missing) for which the inverse is used.
+const MIN_DETERMINANT: f64 = 0.01;
+
+/// Inverse of a 3×3 matrix by cofactors, `None` when |det| < `min_det`.
+fn inverse3(a: &[[f64; 3]; 3], min_det: f64) -> Option<[[f64; 3]; 3]> {
+    let c =
+        |r0: usize, r1: usize, c0: usize, c1: usize| a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0];
+    let cof = [
+        [c(1, 2, 1, 2), -c(1, 2, 0, 2), c(1, 2, 0, 1)],
+        [-c(0, 2, 1, 2), c(0, 2, 0, 2), -c(0, 2, 0, 1)],
+        [c(0, 1, 1, 2), -c(0, 1, 0, 2), c(0, 1, 0, 1)],
+    ];
+    let det = a[0][0] * cof[0][0] + a[0][1] * cof[0][1] + a[0][2] * cof[0][2];
+    if det.is_nan() || det.abs() < min_det {
+        return None;
+    }
+    // inverse = adjugate / det, adjugate = cofactor matrix transposed
+    let mut inv = [[0.0; 3]; 3];
+    for r in 0..3 {
+        for k in 0..3 {
+            inv[r][k] = cof[k][r] / det;
+        }
+    }
+    Some(inv)
+}
+
+/// The renormalised density gradient of every entry of `view` (view order): computed
+/// for real fluid particles from their fluid neighbours, copied to their ghosts with the
+/// ghosts' sign flips, zero for boundary particles. `n` is the number of real particles.
+pub fn renormalised_gradients(
+    view: &View,
+    n: usize,
+    ghosts: &[Ghost],
+    kernel: &Wendland,
+    out: &mut Vec<[f32; 3]>,
+) {
+    let grid = view.grid.expect("view built");
+    let support2 = kernel.support() * kernel.support();
+    let r = grid.radius as i32;
+    out.clear();
+    out.resize(view.len(), [0.0; 3]);
+    out.par_iter_mut().enumerate().for_each(|(i, g)| {
+        if view.kind[i] != Kind::Fluid || view.src[i] as usize >= n {
+            return;
+        }
+        let cell = view.cell[i];
+        let corner_i = grid.corner(cell);
+        let xi = [
+            corner_i[0] + view.ox[i] as f64,
+            corner_i[1] + view.oy[i] as f64,
+            corner_i[2] + view.oz[i] as f64,
+        ];
+        let rho_i = view.rho[i] as f64;
+        let mut a = [[0.0f64; 3]; 3];
+        let mut b = [0.0f64; 3];
+        for dz in -r..=r {
+            for dy in -r..=r {
+                for j in view.row(cell, dy, dz, false) {
+                    if j == i {
+                        continue;
+                    }
+                    let corner = grid.corner(view.cell[j]);
+                    // d = x_j − x_i
+                    let d = [
+                        corner[0] + view.ox[j] as f64 - xi[0],
+                        corner[1] + view.oy[j] as f64 - xi[1],
+                        corner[2] + view.oz[j] as f64 - xi[2],
+                    ];
+                    let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                    if d2 >= support2 || d2 == 0.0 {
+                        continue;
+                    }
+                    // ∇_iW = (x_i − x_j) F = −d F
+                    let f = -kernel.gradient_factor(d2.sqrt());
+                    let vol = view.vol[j] as f64;
+                    let drho = view.rho[j] as f64 - rho_i;
+                    for c in 0..3 {
+                        let gw = d[c] * f * vol;
+                        b[c] += drho * gw;
+                        for e in 0..3 {
+                            a[e][c] += d[e] * gw;
+                        }
+                    }
+                }
+            }
+        }
+        // b_c = Σ_e a_ec ⟨∇ρ⟩_e for a linear field, so ⟨∇ρ⟩ = a⁻ᵀ b
+        if let Some(l) = inverse3(&a, MIN_DETERMINANT) {
+            for c in 0..3 {
+                g[c] = (l[0][c] * b[0] + l[1][c] * b[1] + l[2][c] * b[2]) as f32;
+            }
+        }
+    });
+    // ghosts take their particle's gradient, mirrored like a velocity
+    for i in 0..view.len() {
+        let s = view.src[i] as usize;
+        if s < n {
+            continue;
+        }
+        let ghost = &ghosts[s - n];
+        let of = view.view_of[ghost.src as usize] as usize;
+        let src = out[of];
+        out[i] = [
+            src[0] * ghost.vel_sign[0] as f32,
+            src[1] * ghost.vel_sign[1] as f32,
+            src[2] * ghost.vel_sign[2] as f32,
+        ];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inverts_a_matrix_and_refuses_a_singular_one() {
+        let a = [[2.0, 1.0, 0.0], [1.0, 3.0, 1.0], [0.0, 1.0, 4.0]];
+        let inv = inverse3(&a, 1e-12).unwrap();
+        for r in 0..3 {
+            for c in 0..3 {
+                let p: f64 = (0..3).map(|k| a[r][k] * inv[k][c]).sum();
+                assert!((p - if r == c { 1.0 } else { 0.0 }).abs() < 1e-14);
+            }
+        }
+        let sing = [[1.0, 2.0, 3.0], [2.0, 4.0, 6.0], [0.0, 1.0, 1.0]];
+        assert!(inverse3(&sing, 1e-12).is_none());
+    }
+}
