@@ -165,7 +165,7 @@ enum Validation {
         /// Simulated time (s).
         #[arg(long, default_value_t = 20.0)]
         duration: f64,
-        /// Density diffusion: fourtakas, molteni or none.
+        /// Density diffusion: fourtakas, molteni, antuono or none.
         #[arg(long, default_value = "fourtakas")]
         diffusion: String,
         /// No progress display.
@@ -180,6 +180,33 @@ enum Validation {
         /// Run in 3-D (a tank as wide as the column, halved by a symmetry plane).
         #[arg(long)]
         three_d: bool,
+        /// No progress display.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Linear standing wave in a periodic channel: period against the dispersion
+    /// relation, the scheme's wave damping as an equivalent viscosity, and a laminar
+    /// viscosity's added damping against Lamb's 2νk².
+    StandingWave {
+        /// Particle spacing (m).
+        #[arg(long, default_value_t = 0.25)]
+        dx: f64,
+        /// Wavelength (m) [9.817: T = 2.5 s, the radiated wave of the heave-rectangle
+        /// case at ω' = 0.8].
+        #[arg(long, default_value_t = 9.817)]
+        wavelength: f64,
+        /// Surface amplitude (m).
+        #[arg(long, default_value_t = 0.05)]
+        amplitude: f64,
+        /// Periods to run after the start.
+        #[arg(long, default_value_t = 8.0)]
+        periods: f64,
+        /// Density diffusion: fourtakas, molteni, antuono or none.
+        #[arg(long, default_value = "fourtakas")]
+        diffusion: String,
+        /// Laminar viscosity ν (m²/s) for a second run; 0: none.
+        #[arg(long, default_value_t = 0.0)]
+        viscosity: f64,
         /// No progress display.
         #[arg(long)]
         quiet: bool,
@@ -310,13 +337,41 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 diffusion,
                 quiet,
             } => {
-                let d = match diffusion.as_str() {
-                    "fourtakas" => fluid_sph::DensityDiffusion::Fourtakas,
-                    "molteni" => fluid_sph::DensityDiffusion::Molteni,
-                    "none" => fluid_sph::DensityDiffusion::None,
-                    other => anyhow::bail!("--diffusion {other}: use fourtakas, molteni or none"),
-                };
-                commands::validate::still_water(dx, duration, d, quiet)?;
+                commands::validate::still_water(dx, duration, diffusion_arg(&diffusion)?, quiet)?;
+            }
+            Validation::StandingWave {
+                dx,
+                wavelength,
+                amplitude,
+                periods,
+                diffusion,
+                viscosity,
+                quiet,
+            } => {
+                for (name, v) in [
+                    ("--dx", dx),
+                    ("--wavelength", wavelength),
+                    ("--amplitude", amplitude),
+                    ("--periods", periods),
+                ] {
+                    if !(v.is_finite() && v > 0.0) {
+                        anyhow::bail!("{name} must be positive (got {v})");
+                    }
+                }
+                if wavelength < 8.0 * dx {
+                    anyhow::bail!(
+                        "--wavelength {wavelength} is under 8 particle spacings (--dx {dx}): the wave would not be resolved"
+                    );
+                }
+                commands::validate::standing_wave(
+                    dx,
+                    wavelength,
+                    amplitude,
+                    periods,
+                    diffusion_arg(&diffusion)?,
+                    viscosity,
+                    quiet,
+                )?;
             }
             Validation::DamBreak {
                 resolution,
@@ -375,4 +430,15 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// The `--diffusion` argument of the validations.
+fn diffusion_arg(name: &str) -> anyhow::Result<fluid_sph::DensityDiffusion> {
+    Ok(match name {
+        "fourtakas" => fluid_sph::DensityDiffusion::Fourtakas,
+        "molteni" => fluid_sph::DensityDiffusion::Molteni,
+        "antuono" => fluid_sph::DensityDiffusion::Antuono,
+        "none" => fluid_sph::DensityDiffusion::None,
+        other => anyhow::bail!("--diffusion {other}: use fourtakas, molteni, antuono or none"),
+    })
 }

@@ -7,6 +7,7 @@ use anyhow::{Context, Result};
 
 use crate::progress::Progress;
 use fluid_sph::cases::{DamBreak, HydrostaticTank, KOSHIZUKA_OKA, Layout, interpolate};
+use fluid_sph::standing_wave::{StandingWave, WaveDecay};
 use fluid_sph::{AtRest, DensityDiffusion, Kind, Simulation};
 
 /// Adami et al. (2012) hydrostatic tank at spacing `dx`, for `duration` seconds:
@@ -271,4 +272,72 @@ pub fn heave_rectangle(
     }
     println!("all criteria met (a', b' within 10 %, wave damping within 15 % of the force's)");
     Ok(checks)
+}
+
+/// A linear standing wave (λ = `wavelength`, amplitude `amplitude`, half a wavelength
+/// deep) at spacing `dx` for `periods` periods: its period against the dispersion
+/// relation and its decay as an equivalent viscosity; with a laminar viscosity ν > 0 a
+/// second run without it gives the decay the term adds, against Lamb's 2νk².
+pub fn standing_wave(
+    dx: f64,
+    wavelength: f64,
+    amplitude: f64,
+    periods: f64,
+    diffusion: DensityDiffusion,
+    viscosity: f64,
+    quiet: bool,
+) -> Result<()> {
+    let wave = StandingWave::new(dx, wavelength, amplitude);
+    let g = 9.81;
+    let k = wave.wavenumber();
+    let run = |nu: f64| -> Result<WaveDecay> {
+        let mut scheme = fluid_sph::SchemeSpec::with_dx(dx);
+        scheme.density_diffusion = diffusion;
+        scheme.laminar_viscosity = nu;
+        scheme.validate().map_err(anyhow::Error::from)?;
+        let n = wave.setup(scheme.clone()).particles.len();
+        let end = wave.settle + periods * wave.period(g);
+        let label = format!("standing wave ν = {nu}");
+        let mut progress = Progress::new(!quiet, &label, 0.0, end, n);
+        let decay = wave
+            .run(scheme, periods, |sim, t| {
+                progress.update(sim.steps(), t.min(end))
+            })
+            .map_err(anyhow::Error::from)?;
+        progress.finish();
+        Ok(decay)
+    };
+    println!(
+        "standing wave: λ = {wavelength} m, a = {amplitude} m, depth {} m, dx = {dx} m (λ/dx = {:.0}), {diffusion:?} diffusion, {periods} periods after {:.2} s at rest",
+        wave.depth(),
+        wavelength / dx,
+        wave.settle
+    );
+    let base = run(0.0)?;
+    println!("{:>8} {:>12}", "t (s)", "|a| (m)");
+    for (t, a) in &base.peaks {
+        println!("{t:>8.2} {a:>12.5}");
+    }
+    let theory = wave.period(g);
+    println!(
+        "period {:.4} s, linear theory (ω² = g k tanh kd) {theory:.4} s: {:+.2} %",
+        base.period,
+        100.0 * (base.period / theory - 1.0)
+    );
+    println!(
+        "amplitude decay {:.4}/s: the scheme damps like a fluid of ν = {:.4} m²/s (2νk² = rate)",
+        base.rate,
+        base.rate / (2.0 * k * k)
+    );
+    if viscosity > 0.0 {
+        let viscous = run(viscosity)?;
+        let added = viscous.rate - base.rate;
+        let lamb = wave.viscous_rate(viscosity);
+        println!(
+            "with ν = {viscosity} m²/s: decay {:.4}/s, added {added:.4}/s against Lamb's 2νk² = {lamb:.4}/s ({:+.1} %)",
+            viscous.rate,
+            100.0 * (added / lamb - 1.0)
+        );
+    }
+    Ok(())
 }

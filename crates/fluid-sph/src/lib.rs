@@ -26,6 +26,7 @@ pub mod probes;
 pub mod scheme;
 pub mod setup;
 pub mod simulation;
+pub mod standing_wave;
 pub mod vtk;
 
 pub use body::{AtRest, BodyDriver, Kinematics, LinearBody, Prescribed};

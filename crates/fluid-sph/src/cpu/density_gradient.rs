@@ -13,9 +13,9 @@
 
 use rayon::prelude::*;
 
+use crate::cpu::pairs::PairConstants;
 use crate::cpu::view::View;
 use crate::ghosts::Ghost;
-use crate::kernel::Wendland;
 use crate::particles::Kind;
 
 /// Smallest determinant of Σ (x_j − x_i) ⊗ ∇W V (1 for a full kernel on a lattice,
@@ -48,16 +48,15 @@ fn inverse3(a: &[[f64; 3]; 3], min_det: f64) -> Option<[[f64; 3]; 3]> {
 /// The renormalised density gradient of every entry of `view` (view order): computed
 /// for real fluid particles from their fluid neighbours, copied to their ghosts with the
 /// ghosts' sign flips, zero for boundary particles. `n` is the number of real particles.
+/// Pair geometry is taken as the pair loop takes it (f32 offsets within cells, the
+/// kernel gradient factor of [`PairConstants`]).
 pub fn renormalised_gradients(
     view: &View,
     n: usize,
     ghosts: &[Ghost],
-    kernel: &Wendland,
+    k: &PairConstants,
     out: &mut Vec<[f32; 3]>,
 ) {
-    let grid = view.grid.expect("view built");
-    let support2 = kernel.support() * kernel.support();
-    let r = grid.radius as i32;
     out.clear();
     out.resize(view.len(), [0.0; 3]);
     out.par_iter_mut().enumerate().for_each(|(i, g)| {
@@ -65,50 +64,48 @@ pub fn renormalised_gradients(
             return;
         }
         let cell = view.cell[i];
-        let corner_i = grid.corner(cell);
-        let xi = [
-            corner_i[0] + view.ox[i] as f64,
-            corner_i[1] + view.oy[i] as f64,
-            corner_i[2] + view.oz[i] as f64,
-        ];
-        let rho_i = view.rho[i] as f64;
-        let mut a = [[0.0f64; 3]; 3];
-        let mut b = [0.0f64; 3];
-        for dz in -r..=r {
-            for dy in -r..=r {
+        let (ox, oy, oz, cx) = (view.ox[i], view.oy[i], view.oz[i], view.cx[i]);
+        let rho_i = view.rho[i];
+        // a = Σ (x_j − x_i) ⊗ ∇_iW V = −Σ r ⊗ r F V, b = Σ (ρ_j − ρ_i) r F V
+        let mut a = [0.0f32; 6];
+        let mut b = [0.0f32; 3];
+        for dz in -k.radius..=k.radius {
+            for dy in -k.radius..=k.radius {
+                let by = oy - dy as f32 * k.cell;
+                let bz = oz - dz as f32 * k.cell;
                 for j in view.row(cell, dy, dz, false) {
-                    if j == i {
+                    let rx = (ox - view.ox[j]) + (cx - view.cx[j]) * k.cell;
+                    let ry = by - view.oy[j];
+                    let rz = bz - view.oz[j];
+                    let r2 = rx * rx + ry * ry + rz * rz;
+                    if r2 >= k.support2 {
                         continue;
                     }
-                    let corner = grid.corner(view.cell[j]);
-                    // d = x_j − x_i
-                    let d = [
-                        corner[0] + view.ox[j] as f64 - xi[0],
-                        corner[1] + view.oy[j] as f64 - xi[1],
-                        corner[2] + view.oz[j] as f64 - xi[2],
-                    ];
-                    let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                    if d2 >= support2 || d2 == 0.0 {
-                        continue;
-                    }
-                    // ∇_iW = (x_i − x_j) F = −d F
-                    let f = -kernel.gradient_factor(d2.sqrt());
-                    let vol = view.vol[j] as f64;
-                    let drho = view.rho[j] as f64 - rho_i;
-                    for c in 0..3 {
-                        let gw = d[c] * f * vol;
-                        b[c] += drho * gw;
-                        for e in 0..3 {
-                            a[e][c] += d[e] * gw;
-                        }
-                    }
+                    let w = 1.0 - 0.5 * r2.sqrt() * k.inv_h;
+                    let fv = k.gc * w * w * w * view.vol[j];
+                    let d = (view.rho[j] - rho_i) * fv;
+                    b[0] += d * rx;
+                    b[1] += d * ry;
+                    b[2] += d * rz;
+                    a[0] += rx * rx * fv;
+                    a[1] += rx * ry * fv;
+                    a[2] += rx * rz * fv;
+                    a[3] += ry * ry * fv;
+                    a[4] += ry * rz * fv;
+                    a[5] += rz * rz * fv;
                 }
             }
         }
-        // b_c = Σ_e a_ec ⟨∇ρ⟩_e for a linear field, so ⟨∇ρ⟩ = a⁻ᵀ b
-        if let Some(l) = inverse3(&a, MIN_DETERMINANT) {
+        // the matrix is symmetric here, so a⁻ᵀ = a⁻¹
+        let m = [
+            [-a[0] as f64, -a[1] as f64, -a[2] as f64],
+            [-a[1] as f64, -a[3] as f64, -a[4] as f64],
+            [-a[2] as f64, -a[4] as f64, -a[5] as f64],
+        ];
+        if let Some(l) = inverse3(&m, MIN_DETERMINANT) {
             for c in 0..3 {
-                g[c] = (l[0][c] * b[0] + l[1][c] * b[1] + l[2][c] * b[2]) as f32;
+                g[c] =
+                    (l[c][0] * b[0] as f64 + l[c][1] * b[1] as f64 + l[c][2] * b[2] as f64) as f32;
             }
         }
     });

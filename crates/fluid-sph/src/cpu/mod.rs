@@ -112,7 +112,7 @@ impl CpuEvaluator {
                 &self.view,
                 n,
                 &self.ghosts,
-                kernel,
+                k,
                 &mut self.gradients,
             );
             self.view.set_density_gradients(&self.gradients);

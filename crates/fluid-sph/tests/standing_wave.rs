@@ -1,0 +1,51 @@
+//! A linear standing wave against linear theory (a small version of
+//! `hydroelastic validate standing-wave`): the period from the dispersion relation, the
+//! scheme's own damping bounded, and a laminar viscosity adding Lamb's decay rate 2νk².
+
+use fluid_sph::SchemeSpec;
+use fluid_sph::standing_wave::{StandingWave, WaveDecay};
+
+fn run(wave: &StandingWave, nu: f64) -> WaveDecay {
+    let mut scheme = SchemeSpec::with_dx(wave.dx);
+    scheme.laminar_viscosity = nu;
+    wave.run(scheme, 6.0, |_, _| {}).unwrap()
+}
+
+#[test]
+fn standing_wave_period_and_damping_follow_linear_theory() {
+    let wave = StandingWave::new(0.25, 9.817, 0.05);
+    let nu = 0.1;
+    let (inviscid, viscous) = std::thread::scope(|s| {
+        let a = s.spawn(|| run(&wave, 0.0));
+        let b = s.spawn(|| run(&wave, nu));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    let theory = wave.period(9.81);
+    let period_err = (inviscid.period - theory) / theory;
+    let added = viscous.rate - inviscid.rate;
+    let lamb = wave.viscous_rate(nu);
+    eprintln!(
+        "λ = 9.817 m, dx = 0.25 m: period {:.4} s vs linear theory {theory:.4} s ({period_err:+.2e}); \
+         decay {:.4}/s without ν, {:.4}/s with ν = {nu}: added {added:.4}/s vs Lamb's 2νk² = {lamb:.4}/s",
+        inviscid.period, inviscid.rate, viscous.rate
+    );
+    // measured: 3.6 % short at λ/dx = 40 (README)
+    assert!(
+        period_err.abs() < 0.05,
+        "period {} vs {theory}",
+        inviscid.period
+    );
+    // the scheme's own damping at λ/dx = 40 (measured 0.070/s over these 6 periods,
+    // 0.065/s over 8): present, and not worse than this bound
+    assert!(
+        inviscid.rate > 0.0 && inviscid.rate < 0.1,
+        "rate {}",
+        inviscid.rate
+    );
+    // measured 15 % short: the viscous term's kernel is truncated at the free surface,
+    // where the wave's strain is largest
+    assert!(
+        (added - lamb).abs() < 0.25 * lamb,
+        "added decay {added} vs 2νk² = {lamb}"
+    );
+}
