@@ -552,10 +552,16 @@ pub fn check(case: &Case) -> Result<()> {
         let (nf, nw, nb) = l.particle_counts();
         let n = nf + nw + nb;
         let c0 = rc.scheme.speed_of_sound(l.depth);
+        // the acoustic limit, and the viscous one when a laminar viscosity is set
+        let viscous = if rc.scheme.laminar_viscosity > 0.0 {
+            0.125 * h * h / rc.scheme.laminar_viscosity
+        } else {
+            f64::MAX
+        };
         let dt = rc
             .scheme
             .fixed_dt
-            .unwrap_or(rc.scheme.cfl * h / (c0 * 1.03));
+            .unwrap_or((rc.scheme.cfl * h / (c0 * 1.03)).min(viscous));
         let steps = run.duration / dt;
         // 272 bytes per particle measured on the bench; 8e5 particle-steps/s on 2 cores
         let mem = 272.0 * n as f64;
