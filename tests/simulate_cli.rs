@@ -176,8 +176,8 @@ fn bad_fluid_input_names_the_key() {
         ),
         (
             "diffusion",
-            tank_case(1.0, "density_diffusion = \"antuono\""),
-            "antuono",
+            tank_case(1.0, "density_diffusion = \"marrone\""),
+            "marrone",
         ),
     ];
     for (name, text, needle) in cases {
