@@ -185,8 +185,13 @@ impl StandingWave {
             each(&sim, self.settle + sim.time());
             let a = self.modal_amplitude(sim.particles(), g);
             let t = sim.time();
+            // a zero crossing, unless acoustic ripples make several of one (within a
+            // quarter period of the last, which is kept)
             if a.signum() != last.1.signum() {
-                crossings.push(last.0 + (t - last.0) * last.1 / (last.1 - a));
+                let tc = last.0 + (t - last.0) * last.1 / (last.1 - a);
+                if crossings.last().is_none_or(|&p: &f64| tc - p > 0.25 * period) {
+                    crossings.push(tc);
+                }
             }
             last = (t, a);
             current = current.max(a.abs());
