@@ -189,7 +189,10 @@ impl StandingWave {
             // quarter period of the last, which is kept)
             if a.signum() != last.1.signum() {
                 let tc = last.0 + (t - last.0) * last.1 / (last.1 - a);
-                if crossings.last().is_none_or(|&p: &f64| tc - p > 0.25 * period) {
+                if crossings
+                    .last()
+                    .is_none_or(|&p: &f64| tc - p > 0.25 * period)
+                {
                     crossings.push(tc);
                 }
             }
