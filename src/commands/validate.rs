@@ -291,7 +291,7 @@ pub fn standing_wave(
     let g = 9.81;
     let k = wave.wavenumber();
     let run = |nu: f64| -> Result<WaveDecay> {
-        let mut scheme = fluid_sph::SchemeSpec::with_dx(dx);
+        let mut scheme = fluid_sph::SchemeSpec::with_dx(wave.dx);
         scheme.density_diffusion = diffusion;
         scheme.laminar_viscosity = nu;
         scheme.validate().map_err(anyhow::Error::from)?;
@@ -308,9 +308,10 @@ pub fn standing_wave(
         Ok(decay)
     };
     println!(
-        "standing wave: λ = {wavelength} m, a = {amplitude} m, depth {} m, dx = {dx} m (λ/dx = {:.0}), {diffusion:?} diffusion, {periods} periods after {:.2} s at rest",
+        "standing wave: λ = {wavelength} m, a = {amplitude} m, depth {} m, dx = {:.5} m (λ/dx = {:.0}, the spacing nearest --dx {dx} that fills λ), {diffusion:?} diffusion, {periods} periods after {:.2} s at rest",
         wave.depth(),
-        wavelength / dx,
+        wave.dx,
+        wavelength / wave.dx,
         wave.settle
     );
     let base = run(0.0)?;

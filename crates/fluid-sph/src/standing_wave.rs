@@ -46,11 +46,14 @@ pub struct WaveDecay {
 }
 
 impl StandingWave {
-    /// A wave of length `wavelength` and amplitude `amplitude` at spacing `dx`, started
-    /// after one period at rest.
+    /// A wave of length `wavelength` and amplitude `amplitude`, started after one period
+    /// at rest. The spacing is the one nearest `dx` that fills the wavelength with a whole
+    /// number of particles: a lattice that leaves a gap at the periodic seam (0.27 dx for
+    /// λ = 9.817, dx = 0.25) more than doubles the wave's damping.
     pub fn new(dx: f64, wavelength: f64, amplitude: f64) -> Self {
+        let n = (wavelength / dx).round().max(1.0);
         let mut s = Self {
-            dx,
+            dx: wavelength / n,
             wavelength,
             amplitude,
             settle: 0.0,
@@ -251,6 +254,8 @@ mod tests {
     #[test]
     fn linear_theory_numbers() {
         let w = StandingWave::new(0.25, 9.817, 0.05);
+        // the spacing fills the wavelength: 9.817/0.25 = 39.27 → 39 particles
+        assert!((w.dx * 39.0 - 9.817).abs() < 1e-12, "{}", w.dx);
         // nearly deep water: T a little above √(2πλ/g) (tanh π = 0.9963)
         let deep = (2.0 * std::f64::consts::PI * 9.817 / 9.81).sqrt();
         let t = w.period(9.81);
