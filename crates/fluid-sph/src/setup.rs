@@ -181,7 +181,7 @@ pub fn add_tank_walls(
     gravity: f64,
     surface: f64,
     dx: f64,
-) -> usize {
+) {
     let walls = box_walls(lo, hi, dx, layers, faces);
     let ghosts = wall_ghost_offsets(&walls, lo, hi);
     add_boundary_points(
@@ -194,7 +194,6 @@ pub fn add_tank_walls(
         surface,
         dx,
     );
-    walls.len()
 }
 
 /// Removes points strictly inside the box [lo, hi].
