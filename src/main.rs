@@ -358,6 +358,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                         anyhow::bail!("{name} must be positive (got {v})");
                     }
                 }
+                if !(viscosity.is_finite() && viscosity >= 0.0) {
+                    anyhow::bail!("--viscosity must be ≥ 0 m²/s (got {viscosity})");
+                }
                 if wavelength < 8.0 * dx {
                     anyhow::bail!(
                         "--wavelength {wavelength} is under 8 particle spacings (--dx {dx}): the wave would not be resolved"

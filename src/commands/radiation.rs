@@ -553,11 +553,7 @@ pub fn check(case: &Case) -> Result<()> {
         let n = nf + nw + nb;
         let c0 = rc.scheme.speed_of_sound(l.depth);
         // the acoustic limit, and the viscous one when a laminar viscosity is set
-        let viscous = if rc.scheme.laminar_viscosity > 0.0 {
-            0.125 * h * h / rc.scheme.laminar_viscosity
-        } else {
-            f64::MAX
-        };
+        let viscous = rc.scheme.viscous_time_step_limit(h).unwrap_or(f64::MAX);
         let dt = rc
             .scheme
             .fixed_dt

@@ -294,7 +294,6 @@ pub fn standing_wave(
         let mut scheme = fluid_sph::SchemeSpec::with_dx(wave.dx);
         scheme.density_diffusion = diffusion;
         scheme.laminar_viscosity = nu;
-        scheme.validate().map_err(anyhow::Error::from)?;
         let n = wave.setup(scheme.clone()).particles.len();
         let end = wave.settle + periods * wave.period(g);
         let label = format!("standing wave ν = {nu}");

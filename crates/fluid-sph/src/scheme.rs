@@ -276,6 +276,12 @@ impl SchemeSpec {
         Ok(())
     }
 
+    /// The diffusive limit of the explicit laminar viscous term, dt ≤ 0.125 h²/ν₀, for
+    /// smoothing length `h`; none without that term.
+    pub fn viscous_time_step_limit(&self, h: f64) -> Option<f64> {
+        (self.laminar_viscosity > 0.0).then(|| 0.125 * h * h / self.laminar_viscosity)
+    }
+
     /// Speed of sound for water of the given depth (the deepest of the case).
     pub fn speed_of_sound(&self, depth: f64) -> f64 {
         let mut c = self

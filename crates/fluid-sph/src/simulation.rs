@@ -378,12 +378,7 @@ impl Simulation {
         } else {
             cv
         };
-        // the diffusive limit of an explicit viscous term, dt ≤ 0.125 h²/ν₀
-        let dt_visc = if self.scheme.laminar_viscosity > 0.0 {
-            0.125 * h * h / self.scheme.laminar_viscosity
-        } else {
-            f64::MAX
-        };
+        let dt_visc = self.scheme.viscous_time_step_limit(h).unwrap_or(f64::MAX);
         (self.scheme.cfl * dt_f.min(cv)).min(dt_visc)
     }
 
