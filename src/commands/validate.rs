@@ -288,11 +288,12 @@ pub fn standing_wave(
     quiet: bool,
 ) -> Result<()> {
     let wave = StandingWave::new(dx, wavelength, amplitude);
-    let g = 9.81;
+    let mut base_scheme = fluid_sph::SchemeSpec::with_dx(wave.dx);
+    base_scheme.density_diffusion = diffusion;
+    let g = base_scheme.gravity;
     let k = wave.wavenumber();
     let run = |nu: f64| -> Result<WaveDecay> {
-        let mut scheme = fluid_sph::SchemeSpec::with_dx(wave.dx);
-        scheme.density_diffusion = diffusion;
+        let mut scheme = base_scheme.clone();
         scheme.laminar_viscosity = nu;
         let n = wave.setup(scheme.clone()).particles.len();
         let end = wave.settle + periods * wave.period(g);

@@ -47,7 +47,7 @@ pub struct WaveDecay {
 
 impl StandingWave {
     /// A wave of length `wavelength` and amplitude `amplitude`, started after one period
-    /// at rest. The spacing is the one nearest `dx` that fills the wavelength with a whole
+    /// (at g = 9.81) at rest. The spacing is the one nearest `dx` that fills the wavelength with a whole
     /// number of particles: a lattice that leaves a gap at the periodic seam (0.27 dx for
     /// λ = 9.817, dx = 0.25) more than doubles the wave's damping.
     pub fn new(dx: f64, wavelength: f64, amplitude: f64) -> Self {
