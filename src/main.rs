@@ -234,7 +234,7 @@ enum Validation {
         /// Particle spacing [the case's, 0.1 m = T/10].
         #[arg(long)]
         dx: Option<f64>,
-        /// Length of the coupled run (s) [the case's, 17 s].
+        /// Length of the coupled run (s) [the case's, 22 s].
         #[arg(long)]
         duration: Option<f64>,
         /// Output folder (the forced run is not rerun when finished there).

@@ -181,13 +181,7 @@ fn plan(case: &Case) -> Result<CoupledPlan> {
     }
     .map_err(anyhow::Error::from)?;
     // buoyancy of the effective (lattice) hull at its draft
-    let (wl, wb) = match spec.section_layers {
-        Some(_) => (1.0, 2.0 * layout.hull_hi[0]),
-        None => (
-            layout.hull_hi[0] - layout.hull_lo[0],
-            2.0 * layout.hull_hi[1],
-        ),
-    };
+    let (wl, wb) = layout.waterplane();
     let buoyancy = water.density * g * wl * wb * layout.draft;
     Ok(CoupledPlan {
         spec,

@@ -241,6 +241,17 @@ impl TankLayout {
         })
     }
 
+    /// Length and breadth of the lattice hull's waterplane (m), the hull as the
+    /// particles make it: the whole hull's for a barge (halved or not), and per metre
+    /// of length for the 2-D section (a slab whose x = 0 is the midship mirror).
+    pub fn waterplane(&self) -> (f64, f64) {
+        if self.slab.is_some() {
+            (1.0, 2.0 * self.hull_hi[0])
+        } else {
+            (self.hull_hi[0] - self.hull_lo[0], 2.0 * self.hull_hi[1])
+        }
+    }
+
     /// Fluid, wall and body particle counts without building them (for `check`).
     pub fn particle_counts(&self) -> (usize, usize, usize) {
         let dx = self.dx;

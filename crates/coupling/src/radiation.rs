@@ -382,13 +382,7 @@ impl RadiationRun {
         let end = duration.min(reflection_time);
         // hydrostatic restoring of the effective waterplane (lengths on the lattice);
         // the section case is per metre of length
-        let (wp_length, wp_breadth) = match section_layers {
-            None => (
-                layout.hull_hi[0] - layout.hull_lo[0],
-                2.0 * layout.hull_hi[1],
-            ),
-            Some(_) => (1.0, 2.0 * layout.hull_hi[0]),
-        };
+        let (wp_length, wp_breadth) = layout.waterplane();
         let c = modes::restoring_matrix(
             modes,
             modes[r].length,
