@@ -92,6 +92,14 @@ fn time_backends(setup: &Setup, steps: u64, backends: &[Backend]) -> Result<()> 
                 t.upload * per,
                 t.compute * per
             );
+            match t.kernel {
+                Some(k) if k > 0.0 => println!(
+                    "  GPU pair kernel alone (timestamps): {:.3} ms per evaluation, {:.3e} particle-RHS/s",
+                    k * per,
+                    n as f64 * t.evaluations as f64 / k
+                ),
+                _ => println!("  GPU pair kernel alone: the adapter records no timestamps"),
+            }
         }
         rates.push((sim.backend_name(), ps));
     }

@@ -131,6 +131,25 @@ fn a_gpu_run_follows_the_cpu_run() {
     );
     assert!((cpu.time() - gpu.time()).abs() < 1e-6 * cpu.time());
     assert!(worst < 1e-3 * dx, "{:e} dx", worst / dx);
+    // Where the adapter records timestamps (lavapipe does), the kernel time they give
+    // is positive and lies within the dispatch's wall-clock time, which contains it.
+    let t = gpu.gpu_timings().expect("the GPU stage ran");
+    assert_eq!(t.evaluations, 300, "two evaluations a step");
+    match t.kernel {
+        Some(k) => {
+            eprintln!(
+                "pair kernel {:.3} ms per evaluation (timestamps), dispatch + read-back {:.3} ms",
+                1e3 * k / 300.0,
+                1e3 * t.compute / 300.0
+            );
+            assert!(
+                k > 0.0 && k <= t.compute,
+                "kernel {k} s, dispatch {} s",
+                t.compute
+            );
+        }
+        None => eprintln!("the adapter records no timestamps"),
+    }
 }
 
 #[test]

@@ -1,7 +1,9 @@
 //! The GPU backend (wgpu compute, WGSL): so far the pair terms of the right-hand side
 //! ([`pairs`]), the stage that takes nearly all of a step's time. The host builds the
 //! sorted view (cells, ghosts) and integrates, exactly as for the CPU backend, and the
-//! GPU evaluates the same sums over the same view; tests prove the two agree.
+//! GPU evaluates the same sums over the same view; tests prove the two agree. The pass
+//! is labelled and, where the adapter has `TIMESTAMP_QUERY`, timed on the GPU
+//! ([`pairs::StageTimings::kernel`]), so the kernel can be told from the transfers.
 //!
 //! Not yet on the GPU (see README): binning and sorting, the symplectic update, the
 //! time-step reduction and the body-force reduction, so particles still travel to the
@@ -49,6 +51,9 @@ pub struct GpuContext {
     pub adapter: String,
     /// The adapter's limits.
     pub limits: wgpu::Limits,
+    /// Whether the device records GPU timestamps of compute passes (the adapter has
+    /// `TIMESTAMP_QUERY`), so a stage's kernel time can be told from its transfers.
+    pub timestamps: bool,
 }
 
 impl std::fmt::Debug for GpuContext {
@@ -82,8 +87,10 @@ impl GpuContext {
         let adapter = Self::request_adapter()?;
         let info = adapter.get_info();
         let limits = adapter.limits();
+        let features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("hydroelastic"),
+            required_features: features,
             required_limits: limits.clone(),
             ..Default::default()
         }))
@@ -93,6 +100,7 @@ impl GpuContext {
             queue,
             adapter: format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type),
             limits,
+            timestamps: features.contains(wgpu::Features::TIMESTAMP_QUERY),
         })
     }
 

@@ -55,8 +55,9 @@ struct Buffers {
     bind: wgpu::BindGroup,
 }
 
-/// Wall-clock time spent in the stage, for profiling: packing and uploading the view,
-/// and the dispatch with its read-back.
+/// Time spent in the stage, for profiling: wall clock for packing and uploading the
+/// view and for the dispatch with its read-back, and the kernel alone from GPU
+/// timestamps where the adapter records them.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StageTimings {
     /// Evaluations timed.
@@ -65,6 +66,9 @@ pub struct StageTimings {
     pub upload: f64,
     /// Dispatch, wait and read-back (s).
     pub compute: f64,
+    /// The compute pass alone, from GPU timestamps (s); `None` where the adapter has
+    /// no timestamp queries.
+    pub kernel: Option<f64>,
 }
 
 /// The pair-term stage: pipeline and buffers, grown as needed.
@@ -74,7 +78,19 @@ pub struct GpuPairs {
     buffers: Option<Buffers>,
     staging: Staging,
     timings: StageTimings,
+    clock: Option<Clock>,
 }
+
+/// Two timestamps around the compute pass and the buffer they resolve into.
+struct Clock {
+    queries: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    /// Nanoseconds per timestamp tick.
+    period: f64,
+}
+
+/// Bytes of the two resolved timestamps.
+const CLOCK_BYTES: u64 = 16;
 
 #[derive(Default)]
 struct Staging {
@@ -128,12 +144,31 @@ impl GpuPairs {
                 format!("GPU pair shader: {e}"),
             ));
         }
+        let clock = ctx.timestamps.then(|| Clock {
+            queries: device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("pair pass timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count: 2,
+            }),
+            resolve: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("timestamps"),
+                size: CLOCK_BYTES,
+                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            }),
+            period: ctx.queue.get_timestamp_period() as f64,
+        });
+        let timings = StageTimings {
+            kernel: clock.as_ref().map(|_| 0.0),
+            ..Default::default()
+        };
         Ok(Self {
             ctx,
             pipeline,
             buffers: None,
             staging: Staging::default(),
-            timings: StageTimings::default(),
+            timings,
+            clock,
         })
     }
 
@@ -217,7 +252,7 @@ impl GpuPairs {
             keys: k,
             read: d.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("read back"),
-                size: (e * 20) as u64,
+                size: (e * 20) as u64 + CLOCK_BYTES,
                 usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }),
@@ -325,7 +360,14 @@ impl GpuPairs {
         {
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("pair terms"),
-                timestamp_writes: None,
+                timestamp_writes: self
+                    .clock
+                    .as_ref()
+                    .map(|c| wgpu::ComputePassTimestampWrites {
+                        query_set: &c.queries,
+                        beginning_of_pass_write_index: Some(0),
+                        end_of_pass_write_index: Some(1),
+                    }),
             });
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &b.bind, &[]);
@@ -333,10 +375,18 @@ impl GpuPairs {
         }
         let acc_bytes = (n * 16) as u64;
         enc.copy_buffer_to_buffer(&b.out_acc, 0, &b.read, 0, acc_bytes);
-        enc.copy_buffer_to_buffer(&b.out_nu, 0, &b.read, acc_bytes, (n * 4) as u64);
+        let nu_bytes = (n * 4) as u64;
+        enc.copy_buffer_to_buffer(&b.out_nu, 0, &b.read, acc_bytes, nu_bytes);
+        let stamps_at = acc_bytes + nu_bytes;
+        let mut read_bytes = stamps_at;
+        if let Some(c) = &self.clock {
+            enc.resolve_query_set(&c.queries, 0..2, &c.resolve, 0);
+            enc.copy_buffer_to_buffer(&c.resolve, 0, &b.read, stamps_at, CLOCK_BYTES);
+            read_bytes += CLOCK_BYTES;
+        }
         let uploaded = std::time::Instant::now();
         queue.submit([enc.finish()]);
-        let slice = b.read.slice(0..acc_bytes + (n * 4) as u64);
+        let slice = b.read.slice(0..read_bytes);
         let (tx, rx) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |r| {
             let _ = tx.send(r);
@@ -352,7 +402,12 @@ impl GpuPairs {
                 .get_mapped_range()
                 .map_err(|e| SphError::Unstable(format!("GPU read-back: {e}")))?;
             let acc: &[[f32; 4]] = bytemuck::cast_slice(&data[..acc_bytes as usize]);
-            let nu: &[f32] = bytemuck::cast_slice(&data[acc_bytes as usize..]);
+            let nu: &[f32] = bytemuck::cast_slice(&data[acc_bytes as usize..stamps_at as usize]);
+            if let (Some(c), Some(k)) = (&self.clock, self.timings.kernel.as_mut()) {
+                // 20 n bytes in, not necessarily 8-aligned
+                let t: [u64; 2] = bytemuck::pod_read_unaligned(&data[stamps_at as usize..]);
+                *k += t[1].saturating_sub(t[0]) as f64 * c.period * 1e-9;
+            }
             for (i, o) in out.iter_mut().enumerate() {
                 let a = acc[i];
                 *o = PairSums {
