@@ -203,4 +203,35 @@ fn the_barge_s_wet_2vb_frequency_matches_its_forced_run() {
     );
     // the wet frequency lies below the dry one: the fluid's inertia outweighs its restoring
     assert!(measured < 4.84 && measured > 2.5, "{measured}");
+    // Energy bookkeeping over the wet decay: the structure's energy change equals the
+    // work done on it by the fluid, gravity and the stabilisation's lagged term (the
+    // trapezoidal corrector makes this exact to round-off), on the scale of the energy
+    // given at the release.
+    let decay = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| {
+            p.file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("decay-"))
+        })
+        .expect("the decay's folder");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(decay.join("summary.json")).unwrap())
+            .unwrap();
+    let de = s["energy_change"].as_f64().unwrap();
+    let work = s["work_balance"].as_f64().unwrap();
+    let mass = s["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == "2VB")
+        .and_then(|m| m["mass"].as_f64())
+        .unwrap();
+    // released at q̇ = 0.2 (cases/barge-2vb-decay.toml)
+    let released = 0.5 * mass * 0.2 * 0.2;
+    println!("energy change {de:.6e} J, work {work:.6e} J, released with {released:.4e} J");
+    assert!(
+        (de - work).abs() < 1e-6 * released,
+        "energy change {de} against work {work}"
+    );
 }
