@@ -171,8 +171,16 @@ impl Simulation {
             .map(crate::gpu::pairs::GpuPairs::new)
             .transpose()?;
         if let Some(g) = &gpu {
-            // up front, for the real particles (ghosts add to this at each evaluation)
-            g.check_limits(parts.len())?;
+            // up front, for the real particles and the grid around them (ghosts and
+            // motion add to these; each evaluation checks again)
+            let b = Bounds::of(&parts.pos);
+            let grid = crate::grid::Grid::covering(
+                b.lo,
+                b.hi,
+                constants.kernel.support(),
+                setup.scheme.cells_per_support,
+            )?;
+            g.check_limits(parts.len(), grid.keys())?;
         }
         Ok(Self {
             scheme: setup.scheme,

@@ -152,6 +152,59 @@ fn a_gpu_run_follows_the_cpu_run() {
     }
 }
 
+/// Precision on the paper's domain size: the dam-break slab moved 490 m along x, with
+/// a wall particle left at the origin so the neighbour grid spans the whole 500 m,
+/// gives on the GPU the rates the CPU gives for it at the origin, to f32
+/// round-off of a cell (both work on f32 offsets from each particle's cell corner).
+#[test]
+fn the_gpu_keeps_its_accuracy_500_m_from_the_origin() {
+    if !adapter_present() {
+        return;
+    }
+    let db = DamBreak::koshizuka_oka(20, Layout::Slab { layers: 1 });
+    let near = db.setup(db.scheme());
+    let mut far = near.clone();
+    for p in far.particles.pos.iter_mut() {
+        p[0] += 490.0;
+    }
+    far.particles
+        .push([0.0, 0.0, 0.0], 1000.0, 1.0, fluid_sph::Kind::Wall);
+    let n = near.particles.len();
+    let (ac, dc) = with_backend(&near, Backend::Cpu).evaluate_rates().unwrap();
+    let (ag, dg) = with_backend(&far, Backend::Gpu).evaluate_rates().unwrap();
+    let (ea, ed) = relative_difference(&ac, &ag[..n], &dc, &dg[..n]);
+    eprintln!(
+        "GPU at 490 m against the CPU at the origin: acceleration {ea:.2e}, dρ/dt {ed:.2e} (relative)"
+    );
+    assert!(ea < 1e-4 && ed < 1e-4, "{ea:e}, {ed:e}");
+}
+
+/// A grid too large for the adapter's bindings is refused with the numbers, not a
+/// panic inside wgpu: the L/20 dam-break slab (7.3 mm spacing) stretched over
+/// 500 m × 100 m by two far wall particles needs about 10⁹ bytes of cell-key starts,
+/// more than the 128 MiB lavapipe binds (on an adapter that binds that much the run
+/// goes on and the test says so).
+#[test]
+fn a_grid_beyond_the_adapter_s_limits_is_refused_with_the_numbers() {
+    if !adapter_present() {
+        return;
+    }
+    let db = DamBreak::koshizuka_oka(20, Layout::Slab { layers: 1 });
+    let mut wide = db.setup(db.scheme());
+    for p in [[-250.0, 0.0, -50.0], [250.0, 0.0, 50.0]] {
+        wide.particles.push(p, 1000.0, 1.0, fluid_sph::Kind::Wall);
+    }
+    wide.scheme.backend = Backend::Gpu;
+    match Simulation::new(wide) {
+        Err(e) => {
+            let msg = e.to_string();
+            eprintln!("refused: {msg}");
+            assert!(msg.contains("cell keys") && msg.contains("bytes"), "{msg}");
+        }
+        Ok(_) => eprintln!("this adapter binds the whole grid"),
+    }
+}
+
 #[test]
 fn auto_gives_a_backend_and_cpu_never_asks_for_an_adapter() {
     let db = DamBreak::koshizuka_oka(10, Layout::Slab { layers: 1 });

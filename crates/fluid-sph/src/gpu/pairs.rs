@@ -186,18 +186,35 @@ impl GpuPairs {
     /// gradients (16 more with them).
     pub const BYTES_PER_ENTRY: usize = 4 * 16 + 16 + 4;
 
-    /// Refuses a view of `entries` particles and ghosts larger than the adapter's
-    /// binding and buffer limits, with the numbers.
-    pub fn check_limits(&self, entries: usize) -> Result<(), SphError> {
+    /// The largest storage array the adapter binds (bytes): its binding limit, or its
+    /// buffer limit where that is lower.
+    fn largest_array(&self) -> u64 {
         let l = &self.ctx.limits;
-        let need = entries as u64 * 16;
-        let binding = l.max_storage_buffer_binding_size;
-        if need > binding || need > l.max_buffer_size {
+        l.max_storage_buffer_binding_size.min(l.max_buffer_size)
+    }
+
+    /// Refuses a view of `entries` particles and ghosts, or a neighbour grid of `keys`
+    /// cell keys (two per cell: fluid and boundary), whose arrays exceed what the
+    /// adapter binds, with the numbers.
+    pub fn check_limits(&self, entries: usize, keys: usize) -> Result<(), SphError> {
+        let limit = self.largest_array();
+        let per_entry = entries as u64 * 16;
+        if per_entry > limit {
             return Err(SphError::invalid(
                 "backend",
                 format!(
-                    "{entries} particles and ghosts need {need} bytes per array, more than the adapter's storage binding limit ({binding} bytes) or buffer limit ({} bytes); use the CPU backend or a larger GPU",
-                    l.max_buffer_size
+                    "{entries} particles and ghosts need {per_entry} bytes per array, more than the adapter binds ({limit} bytes: storage binding limit {}, buffer limit {}); use the CPU backend or a larger GPU",
+                    self.ctx.limits.max_storage_buffer_binding_size,
+                    self.ctx.limits.max_buffer_size
+                ),
+            ));
+        }
+        let key_bytes = (keys as u64 + 1) * 4;
+        if key_bytes > limit {
+            return Err(SphError::invalid(
+                "backend",
+                format!(
+                    "the neighbour grid has {keys} cell keys ({key_bytes} bytes of key starts), more than the adapter binds ({limit} bytes): the particles span too large a box for their spacing; use the CPU backend or a larger GPU"
                 ),
             ));
         }
@@ -212,8 +229,12 @@ impl GpuPairs {
         {
             return;
         }
+        // grown by powers of two, but never past what the adapter binds (checked above
+        // for the sizes asked for)
+        let limit = self.largest_array() as usize;
+        let e = entries.next_power_of_two().min(limit / 16).max(entries);
+        let k = keys.next_power_of_two().min(limit / 4 - 1).max(keys);
         let d = &self.ctx.device;
-        let (e, k) = (entries.next_power_of_two(), keys.next_power_of_two());
         let none = wgpu::BufferUsages::empty();
         let posc = storage(d, "posc", e * 16, none);
         let velr = storage(d, "velr", e * 16, none);
@@ -285,10 +306,10 @@ impl GpuPairs {
         if n == 0 {
             return Ok(());
         }
-        self.check_limits(n)?;
+        let keys = view.key_start.len() - 1;
+        self.check_limits(n, keys)?;
         let started = std::time::Instant::now();
         let grid = view.grid.expect("view built");
-        let keys = view.key_start.len() - 1;
         self.ensure(n, keys, k.gradient_diffusion);
         let s = &mut self.staging;
         s.grad.clear();
