@@ -193,7 +193,9 @@ pub struct Decay {
 /// record into lobes where q crosses it (with a hysteresis of `floor` × the largest
 /// excursion, so noise does not split a lobe); each closed lobe's extreme, refined by a
 /// parabola, is kept (not the lobe the record starts in, whose extreme may lie before
-/// it, nor one still open at the end), down to the first below `floor` × the first.
+/// it), down to the first below `floor` × the first. The lobe still open at the end is
+/// kept when q has come back across the mean after its extreme: that is how a heavily
+/// damped record ends, its next lobe too small to close it.
 /// Successive extremes of a linear damped oscillation about a mean μ obey
 /// e_{k+1} − μ = −r (e_k − μ) with r = exp(−δ/2): a least-squares line through the
 /// pairs (e_k, e_{k+1}) gives r and μ together, so a record that ends before the
@@ -247,6 +249,10 @@ pub fn decay(t: &[f64], q: &[f64], tail: f64, floor: f64) -> Option<Decay> {
         } else if state != 0 && (x[i] - x[best]) * state as f64 > 0.0 {
             best = i;
         }
+    }
+    if state != 0 && counting && x[best + 1..].iter().any(|v| v * (state as f64) < 0.0) {
+        let (ti, xi) = refine(t, &x, best);
+        extremes.push((ti, xi + provisional));
     }
     let first = (extremes.first()?.1 - provisional).abs();
     let extremes: Vec<(f64, f64)> = extremes
@@ -340,6 +346,29 @@ mod tests {
         assert!(
             (ds.log_decrement / expect_delta - 1.0).abs() < 5e-3 && (ds.mean - mean).abs() < 1e-4,
             "{ds:?} against {expect_delta}"
+        );
+    }
+
+    /// A decay as damped as the box section's at dx = T/10 (δ = 2.2, successive
+    /// extremes a third of each other): the fourth extreme lies under the 5 % floor, and
+    /// the third is still counted, though the fourth is too small to close its lobe
+    /// (before, such a record gave no decay).
+    #[test]
+    fn a_heavily_damped_decay_keeps_its_third_extreme() {
+        let (wd, delta) = (2.5, 2.2);
+        let zeta = delta / (4.0 * std::f64::consts::PI.powi(2) + delta * delta).sqrt();
+        let wn = wd / (1.0f64 - zeta * zeta).sqrt();
+        let t: Vec<f64> = (0..12_000).map(|i| i as f64 * 1e-3).collect();
+        let q: Vec<f64> = t
+            .iter()
+            .map(|&t| 0.07 * (-zeta * wn * t).exp() * (wd * t).sin())
+            .collect();
+        let d = decay(&t, &q, 2.0, 0.05).expect("three extremes");
+        assert_eq!(d.peaks, 3, "{d:?}");
+        assert!((d.log_decrement / delta - 1.0).abs() < 1e-2, "{d:?}");
+        assert!(
+            (d.period / (2.0 * std::f64::consts::PI / wd) - 1.0).abs() < 1e-3,
+            "{d:?}"
         );
     }
 }
