@@ -54,13 +54,17 @@ fn time_backends(setup: &Setup, steps: u64, backends: &[Backend]) -> Result<()> 
         // one untimed step builds the buffers
         sim.step(&mut drv).map_err(anyhow::Error::from)?;
         let start = Instant::now();
-        for _ in 1..steps {
-            sim.step(&mut drv).map_err(anyhow::Error::from)?;
-        }
+        sim.advance(steps - 1, &mut drv)
+            .map_err(anyhow::Error::from)?;
         let wall = start.elapsed().as_secs_f64();
         let timed = steps - 1;
         let ps = n as f64 * timed as f64 / wall;
         let (nb, cand) = sim.neighbour_statistics();
+        let neighbours = if cand > 0.0 {
+            format!("{nb:.1} (candidates examined: {cand:.1})")
+        } else {
+            "not counted on this backend".to_string()
+        };
         println!("backend: {}", sim.backend_name());
         println!(
             "  steps: {steps} (first untimed), simulated time {:.6} s, wall {wall:.3} s",
@@ -71,12 +75,16 @@ fn time_backends(setup: &Setup, steps: u64, backends: &[Backend]) -> Result<()> 
         }
         println!("  particle-steps/s: {ps:.4e}");
         println!("  particle-RHS/s: {:.4e}", 2.0 * ps);
-        println!("  neighbours per fluid particle: {nb:.1} (candidates examined: {cand:.1})");
+        println!("  neighbours per fluid particle: {neighbours}");
         println!(
             "  host bytes per particle: {:.0}",
             sim.memory_bytes() as f64 / n as f64
         );
-        if b != Backend::Cpu && sim.backend_name().starts_with("gpu") {
+        if let Some(bytes) = sim.resident_gpu_bytes_per_particle() {
+            println!(
+                "  GPU bytes per particle: {bytes:.0} (the whole state, two copies for the sort, and its scratch)"
+            );
+        } else if b != Backend::Cpu && sim.backend_name().starts_with("gpu") {
             println!(
                 "  GPU bytes per particle: {} (pair stage: inputs and outputs; the state stays on the host)",
                 fluid_sph::gpu::pairs::GpuPairs::BYTES_PER_ENTRY

@@ -120,6 +120,13 @@ pub struct Simulation {
     shift: Vec<[f64; 3]>,
     body_force: Vec<[f64; 3]>,
     dt_floor: f64,
+    /// The whole step on the GPU, when the GPU backend was chosen and the case allows
+    /// it ([`crate::gpu::resident::unsupported`]); `parts` is then the state as of the
+    /// last download.
+    resident: Option<crate::gpu::resident::GpuResident>,
+    /// Why a GPU run evaluates only the pair terms there (the case needs what the
+    /// resident step lacks).
+    pair_stage_only: Option<&'static str>,
 }
 
 impl Simulation {
@@ -139,6 +146,7 @@ impl Simulation {
             d.validate(&format!("damping[{i}]"))?;
         }
         setup.body.validate()?;
+        let resident_gap = crate::gpu::resident::unsupported(&setup);
         let parts = setup.particles;
         // a body alone (a structure in vacuum) is allowed; walls alone are not
         if parts.count(Kind::Fluid) == 0 && parts.count(Kind::Body) == 0 {
@@ -182,7 +190,7 @@ impl Simulation {
             )?;
             g.check_limits(parts.len(), grid.keys())?;
         }
-        Ok(Self {
+        let mut sim = Self {
             scheme: setup.scheme,
             constants,
             body_force: vec![[0.0; 3]; nbody],
@@ -200,15 +208,91 @@ impl Simulation {
             saved_rho: Vec::new(),
             shift: Vec::new(),
             dt_floor,
-        })
+            resident: None,
+            pair_stage_only: None,
+        };
+        if sim.cpu.gpu.is_some() {
+            match resident_gap {
+                None => {
+                    let g = sim.cpu.gpu.take().expect("checked");
+                    let k = sim.pair_constants(sim.constants.gravity);
+                    sim.resident = Some(crate::gpu::resident::GpuResident::new(
+                        g,
+                        &sim.parts,
+                        &sim.scheme,
+                        &sim.constants,
+                        &k,
+                        sim.domain,
+                        sim.dt_floor,
+                    )?);
+                }
+                Some(why) => sim.pair_stage_only = Some(why),
+            }
+        }
+        Ok(sim)
     }
 
     /// Which backend evaluates the pair terms: the GPU adapter, or the CPU.
     pub fn backend_name(&self) -> String {
+        if let Some(r) = &self.resident {
+            return format!("gpu: {} (whole step on the GPU)", r.adapter());
+        }
         match &self.cpu.gpu {
-            Some(g) => format!("gpu: {}", g.adapter()),
+            Some(g) => format!(
+                "gpu: {} (pair terms only: the case has {})",
+                g.adapter(),
+                self.pair_stage_only
+                    .unwrap_or("what the resident step lacks")
+            ),
             None => format!("cpu: rayon, {} threads", rayon::current_num_threads()),
         }
+    }
+
+    /// GPU bytes per particle of the resident step, when it runs.
+    pub fn resident_gpu_bytes_per_particle(&self) -> Option<f64> {
+        self.resident.as_ref().map(|r| r.bytes_per_particle())
+    }
+
+    /// Takes `steps` steps: on the resident GPU path in batches without reading the
+    /// particles back until the end (only the time steps and flags come back), else one
+    /// [`Simulation::step`] after another.
+    pub fn advance(&mut self, steps: u64, driver: &mut dyn BodyDriver) -> Result<(), SphError> {
+        if self.resident.is_none() {
+            for _ in 0..steps {
+                self.step(driver)?;
+            }
+            return Ok(());
+        }
+        let mut left = steps;
+        while left > 0 {
+            let r = self.resident.as_mut().expect("checked");
+            let batch = r.run_batch(self.step, left as usize)?;
+            for dt in &batch.dts {
+                self.time += dt;
+                self.step += 1;
+            }
+            left -= batch.dts.len() as u64;
+            if let Some(s) = batch.flagged_step {
+                self.parts = r.download()?;
+                if batch.time_step_collapsed {
+                    return Err(SphError::Unstable(format!(
+                        "time step collapsed below {:e} s at step {s}, t = {:.6} s (on the GPU)",
+                        self.dt_floor, self.time
+                    )));
+                }
+                // the host check names the particle, on the state the GPU froze at
+                self.check_stability()?;
+                return Err(SphError::Unstable(format!(
+                    "at step {s}, t = {:.6} s: a particle failed the GPU's checks (non-finite value, density band or domain)",
+                    self.time
+                )));
+            }
+            if batch.dts.is_empty() {
+                break;
+            }
+        }
+        self.parts = self.resident.as_ref().expect("checked").download()?;
+        Ok(())
     }
 
     /// Time spent in the GPU pair stage so far, when it is in use.
@@ -268,6 +352,9 @@ impl Simulation {
                     self.parts.len()
                 ),
             ));
+        }
+        if let Some(r) = self.resident.as_mut() {
+            r.upload(&parts)?;
         }
         self.parts = parts;
         self.time = time;
@@ -402,6 +489,18 @@ impl Simulation {
     pub fn step(&mut self, driver: &mut dyn BodyDriver) -> Result<StepInfo, SphError> {
         let t = self.time;
         let kin0 = driver.start(t);
+        if self.resident.is_some() {
+            // no body on this path: the driver has nothing to move
+            self.advance(1, driver)?;
+            return Ok(StepInfo {
+                step: self.step - 1,
+                time: t,
+                dt: self.time - t,
+                body_forces: self.body.project(&self.body_force),
+                body_force_total: [0.0; 3],
+                body_kinematics: kin0,
+            });
+        }
         self.place_body(&kin0);
         let g0 = self.gravity_at(t);
         let (forces0, total0) = self.evaluate(g0)?;

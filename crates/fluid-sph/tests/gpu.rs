@@ -26,14 +26,21 @@ fn adapter_present() -> bool {
 }
 
 #[test]
-fn the_pair_shader_validates_with_naga() {
-    let module = naga::front::wgsl::parse_str(fluid_sph::gpu::pairs::SHADER).expect("parses");
-    naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .expect("validates");
+fn the_shaders_validate_with_naga() {
+    for (name, source) in [
+        ("pairs.wgsl", fluid_sph::gpu::pairs::SHADER),
+        ("sort.wgsl", fluid_sph::gpu::sort::SHADER),
+        ("integrate.wgsl", fluid_sph::gpu::integrate::SHADER),
+    ] {
+        let module = naga::front::wgsl::parse_str(source)
+            .unwrap_or_else(|e| panic!("{name} does not parse: {e}"));
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::empty(),
+        )
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{name} does not validate: {e:?}"));
+    }
 }
 
 fn with_backend(setup: &Setup, backend: Backend) -> Simulation {
@@ -214,4 +221,119 @@ fn auto_gives_a_backend_and_cpu_never_asks_for_an_adapter() {
     let auto = with_backend(&setup, Backend::Auto);
     let present = GpuContext::adapter_present();
     assert_eq!(auto.backend_name().starts_with("gpu"), present);
+}
+
+/// Largest position (in dx), velocity (m/s) and density (kg/m³) differences between
+/// two runs of the same particles, matched by identity.
+fn state_difference(a: &Simulation, b: &Simulation) -> (f64, f64, f64) {
+    let (pa, pb) = (a.particles(), b.particles());
+    let (oa, ob) = (pa.id_order(), pb.id_order());
+    let (mut dp, mut dv, mut dr) = (0.0f64, 0.0f64, 0.0f64);
+    for (&i, &j) in oa.iter().zip(&ob) {
+        let (i, j) = (i as usize, j as usize);
+        assert_eq!(pa.id[i], pb.id[j]);
+        let d =
+            |x: [f64; 3], y: [f64; 3]| (0..3).map(|c| (x[c] - y[c]).powi(2)).sum::<f64>().sqrt();
+        dp = dp.max(d(pa.pos[i], pb.pos[j]));
+        dv = dv.max(d(pa.vel[i], pb.vel[j]));
+        dr = dr.max((pa.rho[i] - pb.rho[j]).abs());
+    }
+    (dp / a.constants.dx, dv, dr)
+}
+
+/// The resident GPU step (binning, sort, pair terms, time step, predictor, corrector
+/// all on the GPU) against the CPU backend on a 3-D dam break with walls: after 120
+/// steps in batches the particle fields agree within f32 tolerance, and so do the time
+/// steps; a second GPU run gives the same state bit for bit (the sort is deterministic).
+#[test]
+fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
+    if !adapter_present() {
+        return;
+    }
+    let db = DamBreak::koshizuka_oka(
+        8,
+        Layout::ThreeD {
+            width: 0.0912,
+            half: false,
+        },
+    );
+    let setup = db.setup(db.scheme());
+    let mut cpu = with_backend(&setup, Backend::Cpu);
+    let mut gpu = with_backend(&setup, Backend::Gpu);
+    assert!(
+        gpu.backend_name().contains("whole step"),
+        "{}",
+        gpu.backend_name()
+    );
+    let mut drv = AtRest(0);
+    let steps = 120;
+    cpu.advance(steps, &mut drv).unwrap();
+    gpu.advance(steps, &mut drv).unwrap();
+    assert_eq!(gpu.steps(), steps);
+    let (dp, dv, dr) = state_difference(&cpu, &gpu);
+    let speed = cpu
+        .particles()
+        .vel
+        .iter()
+        .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "{} particles, {steps} steps (t = {:.4} s, GPU {:.4} s): position {dp:.2e} dx, velocity {dv:.2e} m/s of {speed:.3}, density {dr:.2e} kg/m³; GPU {:.0} bytes per particle",
+        cpu.particles().len(),
+        cpu.time(),
+        gpu.time(),
+        gpu.resident_gpu_bytes_per_particle().unwrap()
+    );
+    assert!(speed > 0.1, "the column has started to fall");
+    assert!((cpu.time() - gpu.time()).abs() < 1e-5 * cpu.time());
+    assert!(dp < 1e-3, "{dp:e} dx");
+    assert!(dv < 1e-3 * speed, "{dv:e} m/s");
+    assert!(dr < 0.05, "{dr:e} kg/m³");
+    let mut again = with_backend(&setup, Backend::Gpu);
+    again.advance(steps, &mut drv).unwrap();
+    assert_eq!(
+        again.particles(),
+        gpu.particles(),
+        "GPU runs repeat exactly"
+    );
+}
+
+/// A resident GPU run that goes wrong stops with the host's message naming the step
+/// and the particle: here the domain's top is put below the column's top layer, so
+/// the first step finds those particles outside it.
+#[test]
+fn the_gpu_step_stops_on_a_particle_leaving_the_domain() {
+    if !adapter_present() {
+        return;
+    }
+    let db = DamBreak::koshizuka_oka(
+        6,
+        Layout::ThreeD {
+            width: 0.0973,
+            half: false,
+        },
+    );
+    let mut setup = db.setup(db.scheme());
+    let top = setup
+        .particles
+        .pos
+        .iter()
+        .zip(&setup.particles.kind)
+        .filter(|(_, k)| k.is_fluid())
+        .map(|(p, _)| p[2])
+        .fold(f64::MIN, f64::max);
+    let mut b = fluid_sph::Bounds::of(&setup.particles.pos).grown(0.05);
+    b.hi[2] = top - 0.5 * db.dx;
+    setup.domain = Some(b);
+    for backend in [Backend::Cpu, Backend::Gpu] {
+        let mut sim = with_backend(&setup, backend);
+        let err = sim.advance(5, &mut AtRest(0)).unwrap_err().to_string();
+        eprintln!("{backend:?}: {err}");
+        assert!(
+            err.contains("at step 1,")
+                && err.contains("left the domain")
+                && err.contains("Fluid particle"),
+            "{err}"
+        );
+    }
 }

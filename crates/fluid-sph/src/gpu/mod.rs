@@ -1,15 +1,22 @@
-//! The GPU backend (wgpu compute, WGSL): so far the pair terms of the right-hand side
-//! ([`pairs`]), the stage that takes nearly all of a step's time. The host builds the
-//! sorted view (cells, ghosts) and integrates, exactly as for the CPU backend, and the
-//! GPU evaluates the same sums over the same view; tests prove the two agree. The pass
-//! is labelled and, where the adapter has `TIMESTAMP_QUERY`, timed on the GPU
-//! ([`pairs::StageTimings::kernel`]), so the kernel can be told from the transfers.
+//! The GPU backend (wgpu compute, WGSL), in two forms:
 //!
-//! Not yet on the GPU (see README): binning and sorting, the symplectic update, the
-//! time-step reduction and the body-force reduction, so particles still travel to the
-//! GPU and back every evaluation.
+//! * resident ([`resident`]): the whole step on the GPU — binning and counting sort
+//!   ([`sort`]), the pair terms ([`pairs`]), the time-step reduction and the symplectic
+//!   update with the stability checks ([`integrate`]) — for cases of fluid and fixed
+//!   walls (plain DBC, no periodic or mirror conditions, damping zones, body, gravity
+//!   ramp, particle shifting or Antuono diffusion). Particles stay on the GPU; a batch
+//!   of steps reads back only the time steps and the flags.
+//! * pair stage: for every other case the host builds the sorted view (cells, ghosts)
+//!   and integrates, exactly as for the CPU backend, and the GPU evaluates the same
+//!   pair sums over the same view. The pass is labelled and, where the adapter has
+//!   `TIMESTAMP_QUERY`, timed on the GPU ([`pairs::StageTimings::kernel`]).
+//!
+//! Tests prove both agree with the CPU backend.
 
+pub mod integrate;
 pub mod pairs;
+pub mod resident;
+pub mod sort;
 
 use crate::SphError;
 
@@ -111,6 +118,183 @@ impl GpuContext {
             Backend::Cpu => Ok(None),
             Backend::Gpu => Self::new().map(Some),
             Backend::Auto => Ok(Self::new().ok()),
+        }
+    }
+}
+
+/// Compiles the named entry points of a WGSL module, each with the layout wgpu derives
+/// from the bindings it uses; a validation error names the module.
+pub(crate) fn compile(
+    device: &wgpu::Device,
+    label: &str,
+    source: &str,
+    entry_points: &[&str],
+) -> Result<Vec<wgpu::ComputePipeline>, SphError> {
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    let pipelines = entry_points
+        .iter()
+        .map(|e| {
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(e),
+                layout: None,
+                module: &module,
+                entry_point: Some(e),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        })
+        .collect();
+    if let Some(e) = pollster::block_on(scope.pop()) {
+        return Err(SphError::invalid(
+            "backend",
+            format!("GPU shader {label}: {e}"),
+        ));
+    }
+    Ok(pipelines)
+}
+
+/// A bind group of `pipeline`'s group 0 with the given (binding, buffer) pairs: exactly
+/// the bindings its entry point uses.
+pub(crate) fn bind(
+    device: &wgpu::Device,
+    pipeline: &wgpu::ComputePipeline,
+    label: &str,
+    buffers: &[(u32, &wgpu::Buffer)],
+) -> wgpu::BindGroup {
+    let entries: Vec<wgpu::BindGroupEntry> = buffers
+        .iter()
+        .map(|(b, buf)| wgpu::BindGroupEntry {
+            binding: *b,
+            resource: buf.as_entire_binding(),
+        })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &entries,
+    })
+}
+
+/// Workgroups for `items` invocations in groups of `size`: (x, y) counts within the
+/// adapter's per-dimension limit and the row width (invocations per row of x groups).
+pub(crate) fn workgroups(items: usize, size: u32, max_per_dim: u32) -> (u32, u32, u32) {
+    let groups = (items.max(1) as u32).div_ceil(size);
+    let gx = groups.min(max_per_dim);
+    (gx, groups.div_ceil(gx), gx * size)
+}
+
+/// A storage buffer of `bytes` (at least 16) usable as a copy source and destination.
+pub(crate) fn storage_buffer(device: &wgpu::Device, label: &str, bytes: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: bytes.max(16),
+        usage: wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_DST
+            | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    })
+}
+
+/// A uniform buffer holding `value`.
+pub(crate) fn uniform_buffer<T: bytemuck::Pod>(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    label: &str,
+    value: &T,
+) -> wgpu::Buffer {
+    let b = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: std::mem::size_of::<T>() as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    queue.write_buffer(&b, 0, bytemuck::bytes_of(value));
+    b
+}
+
+/// Reads `bytes` bytes from the start of `src` back to the host (blocking).
+pub(crate) fn read_back(
+    ctx: &GpuContext,
+    src: &wgpu::Buffer,
+    bytes: u64,
+) -> Result<Vec<u8>, SphError> {
+    let fail = |e: String| SphError::Unstable(format!("GPU read-back: {e}"));
+    let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("read back"),
+        size: bytes.max(16),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut enc = ctx
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("read back"),
+        });
+    enc.copy_buffer_to_buffer(src, 0, &staging, 0, bytes);
+    ctx.queue.submit([enc.finish()]);
+    let slice = staging.slice(0..bytes);
+    let (tx, rx) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    ctx.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| fail(e.to_string()))?;
+    rx.recv()
+        .map_err(|e| fail(e.to_string()))?
+        .map_err(|e| fail(e.to_string()))?;
+    let data = slice
+        .get_mapped_range()
+        .map_err(|e| fail(e.to_string()))?
+        .to_vec();
+    staging.unmap();
+    Ok(data)
+}
+
+/// (name, offset, scalar kind) of each field of a Rust struct, for [`check_block`].
+#[cfg(test)]
+#[macro_export]
+macro_rules! block_fields {
+    ($t:ty; $($f:ident: $k:expr),* $(,)?) => {
+        vec![$((stringify!($f), std::mem::offset_of!($t, $f), $k)),*]
+    };
+}
+
+/// A WGSL struct is written by hand beside the Rust struct uploaded into it; naga's
+/// layout of the shader's struct `name` must give the same member names, offsets,
+/// 4-byte scalar kinds and size, or the shader reads the wrong constants.
+#[cfg(test)]
+pub(crate) fn check_block(
+    shader: &str,
+    name: &str,
+    size: usize,
+    rust: &[(&str, usize, naga::ScalarKind)],
+) {
+    let module = naga::front::wgsl::parse_str(shader).expect("the shader parses");
+    let (members, span) = module
+        .types
+        .iter()
+        .find_map(|(_, t)| match &t.inner {
+            naga::TypeInner::Struct { members, span } if t.name.as_deref() == Some(name) => {
+                Some((members.clone(), *span))
+            }
+            _ => None,
+        })
+        .unwrap_or_else(|| panic!("the shader declares struct {name}"));
+    assert_eq!(span as usize, size, "size of {name}");
+    assert_eq!(members.len(), rust.len(), "member count of {name}");
+    for (m, &(field, offset, kind)) in members.iter().zip(rust) {
+        assert_eq!(m.name.as_deref(), Some(field), "member order of {name}");
+        assert_eq!(m.offset as usize, offset, "offset of {name}.{field}");
+        match module.types[m.ty].inner {
+            naga::TypeInner::Scalar(s) => {
+                assert_eq!((s.kind, s.width), (kind, 4), "type of {name}.{field}")
+            }
+            ref other => panic!("{name}.{field} is {other:?}, not a 4-byte scalar"),
         }
     }
 }

@@ -12,12 +12,12 @@ use crate::particles::Kind;
 pub const SHADER: &str = include_str!("pairs.wgsl");
 
 /// Invocations per workgroup (as in the shader).
-const WORKGROUP: u32 = 64;
+pub(crate) const WORKGROUP: u32 = 64;
 
 /// The uniform block of the shader.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Params {
+pub(crate) struct Params {
     h: f32,
     inv_h: f32,
     gc: f32,
@@ -36,6 +36,43 @@ struct Params {
     n_real: u32,
     row_width: u32,
     gradient: u32,
+    rho_base: f32,
+}
+
+impl Params {
+    /// The block for `entries` view entries (`n_real` of them real particles) on a grid
+    /// of `dims` cells, dispatched in rows of `row_width` invocations; `rho_base` is
+    /// added to the stored densities.
+    pub(crate) fn new(
+        k: &PairConstants,
+        dims: [usize; 3],
+        entries: usize,
+        n_real: usize,
+        row_width: u32,
+        rho_base: f32,
+    ) -> Self {
+        Self {
+            h: k.h,
+            inv_h: k.inv_h,
+            gc: k.gc,
+            eta2: k.eta2,
+            alpha: k.alpha,
+            laminar4: k.laminar4,
+            diffusion: k.diffusion,
+            hydrostatic: k.hydrostatic,
+            cell: k.cell,
+            support2: k.support2,
+            radius: k.radius,
+            nx: dims[0] as u32,
+            ny: dims[1] as u32,
+            nz: dims[2] as u32,
+            entries: entries as u32,
+            n_real: n_real as u32,
+            row_width,
+            gradient: k.gradient_diffusion as u32,
+            rho_base,
+        }
+    }
 }
 
 struct Buffers {
@@ -73,8 +110,8 @@ pub struct StageTimings {
 
 /// The pair-term stage: pipeline and buffers, grown as needed.
 pub struct GpuPairs {
-    ctx: GpuContext,
-    pipeline: wgpu::ComputePipeline,
+    pub(crate) ctx: GpuContext,
+    pub(crate) pipeline: wgpu::ComputePipeline,
     buffers: Option<Buffers>,
     staging: Staging,
     timings: StageTimings,
@@ -188,7 +225,7 @@ impl GpuPairs {
 
     /// The largest storage array the adapter binds (bytes): its binding limit, or its
     /// buffer limit where that is lower.
-    fn largest_array(&self) -> u64 {
+    pub(crate) fn largest_array(&self) -> u64 {
         let l = &self.ctx.limits;
         l.max_storage_buffer_binding_size.min(l.max_buffer_size)
     }
@@ -344,26 +381,7 @@ impl GpuPairs {
         let groups = (n as u32).div_ceil(WORKGROUP);
         let gx = groups.min(self.ctx.limits.max_compute_workgroups_per_dimension);
         let gy = groups.div_ceil(gx);
-        let params = Params {
-            h: k.h,
-            inv_h: k.inv_h,
-            gc: k.gc,
-            eta2: k.eta2,
-            alpha: k.alpha,
-            laminar4: k.laminar4,
-            diffusion: k.diffusion,
-            hydrostatic: k.hydrostatic,
-            cell: k.cell,
-            support2: k.support2,
-            radius: k.radius,
-            nx: grid.dims[0] as u32,
-            ny: grid.dims[1] as u32,
-            nz: grid.dims[2] as u32,
-            entries: n as u32,
-            n_real: n_real as u32,
-            row_width: gx * WORKGROUP,
-            gradient: k.gradient_diffusion as u32,
-        };
+        let params = Params::new(k, grid.dims, n, n_real, gx * WORKGROUP, 0.0);
         let (device, queue) = (&self.ctx.device, &self.ctx.queue);
         let b = self.buffers.as_ref().expect("ensured");
         queue.write_buffer(&b.posc, 0, bytemuck::cast_slice(&s.posc));
@@ -449,48 +467,17 @@ impl GpuPairs {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use naga::ScalarKind::{Float, Sint, Uint};
 
-    /// The WGSL `Params` block is written by hand beside the Rust struct uploaded into
-    /// it; naga's layout of the shader's struct must give the same names, offsets,
-    /// scalar kinds and size, or the shader reads the wrong constants.
+    /// The WGSL `Params` block matches the Rust struct uploaded into it.
     #[test]
     fn wgsl_params_block_matches_the_rust_struct() {
-        use naga::ScalarKind::{Float, Sint, Uint};
-        macro_rules! fields {
-            ($($f:ident: $k:expr),* $(,)?) => {
-                vec![$((stringify!($f), std::mem::offset_of!(Params, $f), $k)),*]
-            };
-        }
-        let rust = fields![
+        let rust = crate::block_fields![Params;
             h: Float, inv_h: Float, gc: Float, eta2: Float, alpha: Float, laminar4: Float,
             diffusion: Float, hydrostatic: Float, cell: Float, support2: Float,
             radius: Sint, nx: Uint, ny: Uint, nz: Uint, entries: Uint, n_real: Uint,
-            row_width: Uint, gradient: Uint,
+            row_width: Uint, gradient: Uint, rho_base: Float,
         ];
-        let module = naga::front::wgsl::parse_str(SHADER).expect("the shader parses");
-        let (members, span) = module
-            .types
-            .iter()
-            .find_map(|(_, t)| match &t.inner {
-                naga::TypeInner::Struct { members, span }
-                    if t.name.as_deref() == Some("Params") =>
-                {
-                    Some((members.clone(), *span))
-                }
-                _ => None,
-            })
-            .expect("the shader declares struct Params");
-        assert_eq!(span as usize, std::mem::size_of::<Params>(), "size");
-        assert_eq!(members.len(), rust.len(), "member count");
-        for (m, (name, offset, kind)) in members.iter().zip(rust) {
-            assert_eq!(m.name.as_deref(), Some(name), "member order");
-            assert_eq!(m.offset as usize, offset, "offset of {name}");
-            match module.types[m.ty].inner {
-                naga::TypeInner::Scalar(s) => {
-                    assert_eq!((s.kind, s.width), (kind, 4), "type of {name}")
-                }
-                ref other => panic!("{name} is {other:?}, not a 4-byte scalar"),
-            }
-        }
+        super::super::check_block(SHADER, "Params", std::mem::size_of::<Params>(), &rust);
     }
 }

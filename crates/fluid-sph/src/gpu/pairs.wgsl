@@ -27,12 +27,16 @@ struct Params {
     row_width: u32,
     // 1: Antuono's diffusion with the renormalised density gradients in `grad`
     gradient: u32,
+    // added to the stored densities: 0 where `velr.w` is ρ (the host's view), ρ₀ where
+    // it is ρ − ρ₀ (the resident state of gpu/resident.rs, which keeps density
+    // increments to f32 precision of the offset, not of ρ)
+    rho_base: f32,
 }
 
 @group(0) @binding(0) var<uniform> P: Params;
 // (ox, oy, oz, cell x as f32)
 @group(0) @binding(1) var<storage, read> posc: array<vec4<f32>>;
-// (vx, vy, vz, rho)
+// (vx, vy, vz, ρ − rho_base)
 @group(0) @binding(2) var<storage, read> velr: array<vec4<f32>>;
 // (P/ρ², c, mass, volume)
 @group(0) @binding(3) var<storage, read> props: array<vec4<f32>>;
@@ -93,12 +97,12 @@ fn row(
         (*s).cont += pr.w * fac * vdr;
         if mom {
             let mu = P.h * min(vdr, 0.0) * inv;
-            let pi = -P.alpha * (t_p.y + pr.y) * mu / (t_v.w + v.w);
+            let pi = -P.alpha * (t_p.y + pr.y) * mu / (t_v.w + v.w + 2.0 * P.rho_base);
             let coef = pr.z * (t_p.x + pr.x + pi) * fac;
             (*s).ax -= coef * rx;
             (*s).ay -= coef * ry;
             (*s).az -= coef * rz;
-            let lam = pr.z * P.laminar4 * r2 * fac * inv / (t_v.w + v.w);
+            let lam = pr.z * P.laminar4 * r2 * fac * inv / (t_v.w + v.w + 2.0 * P.rho_base);
             (*s).ax += lam * dvx;
             (*s).ay += lam * dvy;
             (*s).az += lam * dvz;
@@ -168,7 +172,7 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
             }
         }
     }
-    var drho = t_v.w * s.cont;
+    var drho = (t_v.w + P.rho_base) * s.cont;
     if kind == 0u {
         drho += P.diffusion * s.diff;
     }

@@ -1,0 +1,291 @@
+//! The symplectic step of the resident state on the GPU (`integrate.wgsl`): particle
+//! properties for the pair kernel, the time-step reduction, predictor, corrector with
+//! the stability checks, and the step counter. The scheme is the host's
+//! (`Simulation::step`), term for term.
+
+use super::sort::StateBuffers;
+use super::{GpuContext, bind, compile, storage_buffer, uniform_buffer, workgroups};
+use crate::SphError;
+
+/// The WGSL source of the stage.
+pub const SHADER: &str = include_str!("integrate.wgsl");
+
+/// Invocations per workgroup of the per-particle kernels.
+const WORKGROUP: u32 = 64;
+/// Particles per workgroup of the time-step reduction.
+const REDUCE: usize = 256;
+
+/// No step or identity flagged.
+pub(crate) const NONE: u32 = u32::MAX;
+
+/// The uniform block `StepParams` of the shader.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, bytemuck::Pod, bytemuck::Zeroable)]
+pub(crate) struct StepParams {
+    pub n: u32,
+    pub row_width: u32,
+    pub groups: u32,
+    pub floor_boundary: u32,
+    pub h: f32,
+    pub cfl: f32,
+    pub fixed_dt: f32,
+    pub dt_visc: f32,
+    pub gravity: f32,
+    pub rho0: f32,
+    pub b: f32,
+    pub c0: f32,
+    pub gamma: f32,
+    pub dt_floor: f32,
+    pub band_lo: f32,
+    pub band_hi: f32,
+    pub cell: f32,
+    pub ext_x: f32,
+    pub ext_y: f32,
+    pub ext_z: f32,
+}
+
+/// The storage block `Clock` of the shader.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub(crate) struct Clock {
+    pub dt: f32,
+    pub step: u32,
+    pub in_batch: u32,
+    pub frozen: u32,
+}
+
+/// Pipelines, bind groups and the small buffers of the step.
+pub(crate) struct Integrator {
+    props: wgpu::ComputePipeline,
+    dt_partial: wgpu::ComputePipeline,
+    dt_final: wgpu::ComputePipeline,
+    predict: wgpu::ComputePipeline,
+    correct: wgpu::ComputePipeline,
+    advance: wgpu::ComputePipeline,
+    props_bind: [wgpu::BindGroup; 2],
+    dt_partial_bind: [wgpu::BindGroup; 2],
+    dt_final_bind: wgpu::BindGroup,
+    predict_bind: [wgpu::BindGroup; 2],
+    correct_bind: [wgpu::BindGroup; 2],
+    advance_bind: wgpu::BindGroup,
+    particle_groups: (u32, u32),
+    reduce_groups: (u32, u32),
+    /// The clock.
+    pub clock: wgpu::Buffer,
+    /// Flags: first flagged step, smallest flagged identity, reasons.
+    pub flags: wgpu::Buffer,
+    /// The time step of each step of a batch.
+    pub dts: wgpu::Buffer,
+    _keep: Vec<wgpu::Buffer>,
+}
+
+/// Outputs of the pair kernel and the properties it reads, per particle.
+pub(crate) struct PairArrays<'a> {
+    /// (acceleration, dρ/dt).
+    pub acc: &'a wgpu::Buffer,
+    /// ν.
+    pub nu: &'a wgpu::Buffer,
+    /// (P/ρ², c, m, V).
+    pub props: &'a wgpu::Buffer,
+}
+
+impl Integrator {
+    /// The step for `params` (its `row_width` and `groups` are filled in here), over the
+    /// two state sets, for batches of up to `batch` steps.
+    pub fn new(
+        ctx: &GpuContext,
+        mut params: StepParams,
+        states: &[StateBuffers; 2],
+        pairs: &PairArrays,
+        batch: usize,
+    ) -> Result<Self, SphError> {
+        let d = &ctx.device;
+        let max = ctx.limits.max_compute_workgroups_per_dimension;
+        let p = compile(
+            d,
+            "integrate.wgsl",
+            SHADER,
+            &[
+                "props_of",
+                "dt_partial",
+                "dt_final",
+                "predict",
+                "correct",
+                "advance",
+            ],
+        )?;
+        let [props, dt_partial, dt_final, predict, correct, advance] =
+            <[wgpu::ComputePipeline; 6]>::try_from(p).expect("six entry points");
+        let n = params.n as usize;
+        let particle_groups = workgroups(n, WORKGROUP, max);
+        let reduce_groups = workgroups(n, REDUCE as u32, max);
+        params.row_width = particle_groups.2;
+        params.groups = n.div_ceil(REDUCE).max(1) as u32;
+        let uniform = uniform_buffer(d, &ctx.queue, "step params", &params);
+        let clock = storage_buffer(d, "clock", std::mem::size_of::<Clock>() as u64);
+        let flags = storage_buffer(d, "flags", 16);
+        let dts = storage_buffer(d, "time steps", batch as u64 * 4);
+        let partials = storage_buffer(d, "dt partials", params.groups as u64 * 8);
+        let props_bind = [0, 1].map(|s| {
+            let st = &states[s];
+            bind(
+                d,
+                &props,
+                "props",
+                &[(0, &uniform), (4, &st.vel), (5, &st.pos0), (9, pairs.props)],
+            )
+        });
+        let dt_partial_bind = [0, 1].map(|s| {
+            bind(
+                d,
+                &dt_partial,
+                "dt partial",
+                &[
+                    (0, &uniform),
+                    (2, &states[s].cell),
+                    (7, pairs.acc),
+                    (8, pairs.nu),
+                    (9, pairs.props),
+                    (10, &partials),
+                ],
+            )
+        });
+        let dt_final_bind = bind(
+            d,
+            &dt_final,
+            "dt final",
+            &[
+                (0, &uniform),
+                (1, &clock),
+                (10, &partials),
+                (11, &dts),
+                (12, &flags),
+            ],
+        );
+        let predict_bind = [0, 1].map(|s| {
+            let st = &states[s];
+            bind(
+                d,
+                &predict,
+                "predict",
+                &[
+                    (0, &uniform),
+                    (1, &clock),
+                    (2, &st.cell),
+                    (3, &st.pos),
+                    (4, &st.vel),
+                    (5, &st.pos0),
+                    (6, &st.vel0),
+                    (7, pairs.acc),
+                ],
+            )
+        });
+        // the corrector finishes from the half-step positions: no saved offsets
+        let correct_bind = [0, 1].map(|s| {
+            let st = &states[s];
+            bind(
+                d,
+                &correct,
+                "correct",
+                &[
+                    (0, &uniform),
+                    (1, &clock),
+                    (2, &st.cell),
+                    (3, &st.pos),
+                    (4, &st.vel),
+                    (6, &st.vel0),
+                    (7, pairs.acc),
+                    (12, &flags),
+                    (13, &st.id),
+                ],
+            )
+        });
+        let advance_bind = bind(d, &advance, "advance", &[(1, &clock), (12, &flags)]);
+        Ok(Self {
+            props,
+            dt_partial,
+            dt_final,
+            predict,
+            correct,
+            advance,
+            props_bind,
+            dt_partial_bind,
+            dt_final_bind,
+            predict_bind,
+            correct_bind,
+            advance_bind,
+            particle_groups: (particle_groups.0, particle_groups.1),
+            reduce_groups: (reduce_groups.0, reduce_groups.1),
+            clock,
+            flags,
+            dts,
+            _keep: vec![uniform, partials],
+        })
+    }
+
+    /// Bytes per particle of the step's own arrays (the reduction partials).
+    pub const BYTES_PER_PARTICLE: f64 = 8.0 / REDUCE as f64;
+
+    /// Resets the clock for a batch starting at `step` and clears the flags.
+    pub fn start_batch(&self, queue: &wgpu::Queue, step: u32) {
+        let c = Clock {
+            dt: 0.0,
+            step,
+            in_batch: 0,
+            frozen: 0,
+        };
+        queue.write_buffer(&self.clock, 0, bytemuck::bytes_of(&c));
+        queue.write_buffer(&self.flags, 0, bytemuck::cast_slice(&[NONE, NONE, 0, 0]));
+    }
+
+    /// Records the properties of state `s` for the pair kernel.
+    pub fn encode_props(&self, pass: &mut wgpu::ComputePass, s: usize) {
+        pass.set_pipeline(&self.props);
+        pass.set_bind_group(0, &self.props_bind[s], &[]);
+        pass.dispatch_workgroups(self.particle_groups.0, self.particle_groups.1, 1);
+    }
+
+    /// Records the time-step reduction over state `s` and the predictor on it.
+    pub fn encode_predict(&self, pass: &mut wgpu::ComputePass, s: usize) {
+        pass.set_pipeline(&self.dt_partial);
+        pass.set_bind_group(0, &self.dt_partial_bind[s], &[]);
+        pass.dispatch_workgroups(self.reduce_groups.0, self.reduce_groups.1, 1);
+        pass.set_pipeline(&self.dt_final);
+        pass.set_bind_group(0, &self.dt_final_bind, &[]);
+        pass.dispatch_workgroups(1, 1, 1);
+        pass.set_pipeline(&self.predict);
+        pass.set_bind_group(0, &self.predict_bind[s], &[]);
+        pass.dispatch_workgroups(self.particle_groups.0, self.particle_groups.1, 1);
+    }
+
+    /// Records the corrector on state `s` and the step count.
+    pub fn encode_correct(&self, pass: &mut wgpu::ComputePass, s: usize) {
+        pass.set_pipeline(&self.correct);
+        pass.set_bind_group(0, &self.correct_bind[s], &[]);
+        pass.dispatch_workgroups(self.particle_groups.0, self.particle_groups.1, 1);
+        pass.set_pipeline(&self.advance);
+        pass.set_bind_group(0, &self.advance_bind, &[]);
+        pass.dispatch_workgroups(1, 1, 1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use naga::ScalarKind::{Float, Uint};
+
+    #[test]
+    fn wgsl_blocks_match_the_rust_structs() {
+        let step = crate::block_fields![StepParams;
+            n: Uint, row_width: Uint, groups: Uint, floor_boundary: Uint, h: Float,
+            cfl: Float, fixed_dt: Float, dt_visc: Float, gravity: Float, rho0: Float,
+            b: Float, c0: Float, gamma: Float, dt_floor: Float, band_lo: Float,
+            band_hi: Float, cell: Float, ext_x: Float, ext_y: Float, ext_z: Float,
+        ];
+        super::super::check_block(SHADER, "StepParams", size_of::<StepParams>(), &step);
+        let clock = crate::block_fields![Clock;
+            dt: Float, step: Uint, in_batch: Uint, frozen: Uint,
+        ];
+        super::super::check_block(SHADER, "Clock", size_of::<Clock>(), &clock);
+    }
+}

@@ -1,0 +1,265 @@
+// The symplectic step of the resident GPU state (gpu/integrate.rs), the same scheme as
+// the host's Simulation::step (simulation.rs):
+// - `props`: P/ρ², c, m and V = m/ρ of every particle for the pair kernel (Tait, eq. 8);
+// - `dt_partial` / `dt_final`: the variable time step of eqs. (13)–(14) reduced over
+//   the fluid, dt = CFL · min(√(h/|f|), h/(c + ν)), or the fixed one; a step shorter
+//   than the floor freezes the run and is flagged;
+// - `predict`: the state at n is saved, v^{n+½} = v^n + ½dt a^n, r^{n+½} = r^n + ½dt v^n,
+//   ρ^{n+½} = ρ^n + ½dt Dρ^n (boundary particles: density only, floored at ρ₀ if asked);
+// - `correct`: v^{n+1} = v^n + dt a^{n+½}, r^{n+1} = r^{n+½} + ½dt v^{n+1},
+//   ρ^{n+1} = ρ^n + dt Dρ^{n+½}, then the stability checks (non-finite values, density
+//   outside the band, fluid outside the domain), which flag the step and the particle;
+// - `advance`: step count, and the freeze once something was flagged.
+// Densities are stored as ρ − ρ₀ and positions as offsets from their cell's corner.
+
+struct StepParams {
+    n: u32,
+    row_width: u32,
+    groups: u32,
+    floor_boundary: u32,
+    h: f32,
+    cfl: f32,
+    // > 0: a fixed step
+    fixed_dt: f32,
+    dt_visc: f32,
+    gravity: f32,
+    rho0: f32,
+    b: f32,
+    c0: f32,
+    gamma: f32,
+    dt_floor: f32,
+    // the density band as ρ − ρ₀
+    band_lo: f32,
+    band_hi: f32,
+    cell: f32,
+    ext_x: f32,
+    ext_y: f32,
+    ext_z: f32,
+}
+
+struct Clock {
+    dt: f32,
+    step: u32,
+    in_batch: u32,
+    frozen: u32,
+}
+
+const NONE: u32 = 0xffffffffu;
+
+@group(0) @binding(0) var<uniform> K: StepParams;
+@group(0) @binding(1) var<storage, read_write> clock: Clock;
+// (cell x, y, z, kind)
+@group(0) @binding(2) var<storage, read_write> cell: array<vec4<i32>>;
+// (offset, cell x as f32)
+@group(0) @binding(3) var<storage, read_write> pos: array<vec4<f32>>;
+// (velocity, ρ − ρ₀)
+@group(0) @binding(4) var<storage, read_write> vel: array<vec4<f32>>;
+// (offset at n, mass)
+@group(0) @binding(5) var<storage, read_write> pos0: array<vec4<f32>>;
+// (velocity at n, ρ − ρ₀ at n)
+@group(0) @binding(6) var<storage, read_write> vel0: array<vec4<f32>>;
+// pair kernel output (acceleration without gravity, dρ/dt), and ν
+@group(0) @binding(7) var<storage, read_write> acc: array<vec4<f32>>;
+@group(0) @binding(8) var<storage, read_write> nu: array<f32>;
+// (P/ρ², c, m, V)
+@group(0) @binding(9) var<storage, read_write> props: array<vec4<f32>>;
+// (largest |f| of a workgroup, smallest h/(c + ν))
+@group(0) @binding(10) var<storage, read_write> partials: array<vec2<f32>>;
+// the step of each batch entry
+@group(0) @binding(11) var<storage, read_write> dts: array<f32>;
+// (first flagged step, smallest flagged identity, reasons: 1 state, 2 time step)
+@group(0) @binding(12) var<storage, read_write> flags: array<atomic<u32>, 4>;
+@group(0) @binding(13) var<storage, read_write> ids: array<u32>;
+
+fn index(gid: vec3<u32>) -> u32 {
+    return gid.y * K.row_width + gid.x;
+}
+
+// (ρ/ρ₀)^γ − 1 from e = (ρ − ρ₀)/ρ₀ without cancellation for γ = 7
+fn compression(e: f32) -> f32 {
+    if K.gamma == 7.0 {
+        return e * (7.0 + e * (21.0 + e * (35.0 + e * (35.0 + e * (21.0 + e * (7.0 + e))))));
+    }
+    return pow(1.0 + e, K.gamma) - 1.0;
+}
+
+@compute @workgroup_size(64)
+fn props_of(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = index(gid);
+    if i >= K.n {
+        return;
+    }
+    let d = vel[i].w;
+    let rho = K.rho0 + d;
+    let e = d / K.rho0;
+    let p = K.b * compression(e);
+    var c: f32;
+    if K.gamma == 7.0 {
+        let r = 1.0 + e;
+        c = K.c0 * r * r * r;
+    } else {
+        c = K.c0 * pow(1.0 + e, 0.5 * (K.gamma - 1.0));
+    }
+    let m = pos0[i].w;
+    props[i] = vec4<f32>(p / (rho * rho), c, m, m / rho);
+}
+
+var<workgroup> wf: array<f32, 256>;
+var<workgroup> wc: array<f32, 256>;
+
+const HUGE: f32 = 3.0e38;
+
+@compute @workgroup_size(256)
+fn dt_partial(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let group = wid.y * nwg.x + wid.x;
+    let i = group * 256u + lid.x;
+    var f = 0.0;
+    var cv = HUGE;
+    if i < K.n && cell[i].w == 0 {
+        let a = acc[i];
+        let az = a.z - K.gravity;
+        f = sqrt(a.x * a.x + a.y * a.y + az * az);
+        cv = K.h / (props[i].y + nu[i]);
+    }
+    wf[lid.x] = f;
+    wc[lid.x] = cv;
+    workgroupBarrier();
+    for (var s = 128u; s > 0u; s >>= 1u) {
+        if lid.x < s {
+            wf[lid.x] = max(wf[lid.x], wf[lid.x + s]);
+            wc[lid.x] = min(wc[lid.x], wc[lid.x + s]);
+        }
+        workgroupBarrier();
+    }
+    if lid.x == 0u && group < K.groups {
+        partials[group] = vec2<f32>(wf[0], wc[0]);
+    }
+}
+
+@compute @workgroup_size(256)
+fn dt_final(@builtin(local_invocation_id) lid: vec3<u32>) {
+    var f = 0.0;
+    var cv = HUGE;
+    for (var g = lid.x; g < K.groups; g += 256u) {
+        let p = partials[g];
+        f = max(f, p.x);
+        cv = min(cv, p.y);
+    }
+    wf[lid.x] = f;
+    wc[lid.x] = cv;
+    workgroupBarrier();
+    for (var s = 128u; s > 0u; s >>= 1u) {
+        if lid.x < s {
+            wf[lid.x] = max(wf[lid.x], wf[lid.x + s]);
+            wc[lid.x] = min(wc[lid.x], wc[lid.x + s]);
+        }
+        workgroupBarrier();
+    }
+    if lid.x != 0u || clock.frozen != 0u {
+        return;
+    }
+    var dt = K.fixed_dt;
+    if dt <= 0.0 {
+        var dt_f = HUGE;
+        if wf[0] > 0.0 {
+            dt_f = sqrt(K.h / wf[0]);
+        }
+        var c = wc[0];
+        if c >= HUGE {
+            // no fluid: the acoustic limit at rest
+            c = K.h / K.c0;
+        }
+        dt = min(K.cfl * min(dt_f, c), K.dt_visc);
+    }
+    clock.dt = dt;
+    dts[clock.in_batch] = dt;
+    // `!(dt >= floor)` also catches NaN
+    if !(dt >= K.dt_floor) {
+        atomicMin(&flags[0], clock.step);
+        atomicOr(&flags[2], 2u);
+        clock.frozen = 1u;
+    }
+}
+
+@compute @workgroup_size(64)
+fn predict(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = index(gid);
+    if i >= K.n || clock.frozen != 0u {
+        return;
+    }
+    let h = 0.5 * clock.dt;
+    let p = pos[i];
+    let v = vel[i];
+    let a = acc[i];
+    pos0[i] = vec4<f32>(p.xyz, pos0[i].w);
+    vel0[i] = v;
+    var d = v.w + h * a.w;
+    if cell[i].w != 0 {
+        if K.floor_boundary != 0u && d < 0.0 {
+            d = 0.0;
+        }
+        vel[i] = vec4<f32>(v.xyz, d);
+        return;
+    }
+    let nv = v.xyz + h * vec3<f32>(a.x, a.y, a.z - K.gravity);
+    pos[i] = vec4<f32>(p.xyz + h * v.xyz, p.w);
+    vel[i] = vec4<f32>(nv, d);
+}
+
+fn finite(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
+}
+
+@compute @workgroup_size(64)
+fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = index(gid);
+    if i >= K.n || clock.frozen != 0u {
+        return;
+    }
+    let dt = clock.dt;
+    let v0 = vel0[i];
+    let a = acc[i];
+    let c = cell[i];
+    var d = v0.w + dt * a.w;
+    var p = pos[i];
+    var nv = v0.xyz;
+    if c.w != 0 {
+        if K.floor_boundary != 0u && d < 0.0 {
+            d = 0.0;
+        }
+        vel[i] = vec4<f32>(v0.xyz, d);
+    } else {
+        nv = v0.xyz + dt * vec3<f32>(a.x, a.y, a.z - K.gravity);
+        p = vec4<f32>(p.xyz + 0.5 * dt * nv, p.w);
+        pos[i] = p;
+        vel[i] = vec4<f32>(nv, d);
+    }
+    var bad = !(finite(p.x) && finite(p.y) && finite(p.z) && finite(nv.x) && finite(nv.y)
+        && finite(nv.z) && finite(d));
+    if c.w == 0 && !bad {
+        let x = vec3<f32>(c.xyz) * K.cell + p.xyz;
+        bad = d < K.band_lo || d > K.band_hi || x.x < 0.0 || x.y < 0.0 || x.z < 0.0
+            || x.x > K.ext_x || x.y > K.ext_y || x.z > K.ext_z;
+    }
+    if bad {
+        atomicMin(&flags[0], clock.step);
+        atomicMin(&flags[1], ids[i]);
+        atomicOr(&flags[2], 1u);
+    }
+}
+
+@compute @workgroup_size(1)
+fn advance() {
+    if clock.frozen != 0u {
+        return;
+    }
+    clock.step += 1u;
+    clock.in_batch += 1u;
+    if atomicLoad(&flags[0]) != NONE {
+        clock.frozen = 1u;
+    }
+}

@@ -1,0 +1,366 @@
+//! The whole step on the GPU for cases of fluid and fixed walls: the particle state
+//! lives in GPU buffers (positions as f32 offsets from their cell's corner plus the
+//! integer cell, so a 500 m tank keeps its accuracy; densities as ρ − ρ₀), each
+//! evaluation re-bins and sorts it ([`super::sort`]), the pair kernel of the pair stage
+//! ([`super::pairs`]) sums over it, and the time step, predictor, corrector and
+//! stability checks run there too ([`super::integrate`]). A batch of steps is one
+//! submission; only the time steps and the flags come back. The host copy is brought
+//! up to date by [`GpuResident::download`].
+
+use super::integrate::{Clock, Integrator, NONE, PairArrays, StepParams};
+use super::pairs::{GpuPairs, Params, WORKGROUP};
+use super::sort::{Sorter, StateBuffers};
+use super::{bind, read_back, storage_buffer, uniform_buffer, workgroups};
+use crate::SphError;
+use crate::cpu::pairs::PairConstants;
+use crate::grid::Grid;
+use crate::particles::{Kind, Particles};
+use crate::scheme::{BoundaryModel, Constants, DensityDiffusion, SchemeSpec};
+use crate::simulation::{Bounds, Setup};
+
+/// Steps recorded per submission.
+const BATCH: usize = 32;
+
+/// Storage buffers the largest kernels bind (the pair kernel and the corrector: eight,
+/// WebGPU's default limit).
+const STORAGE_BUFFERS_NEEDED: u32 = 8;
+
+/// Why `setup` cannot run resident on the GPU, or `None` if it can.
+pub fn unsupported(setup: &Setup) -> Option<&'static str> {
+    let s = &setup.scheme;
+    if !setup.conditions.is_empty() {
+        Some("periodic or mirror conditions")
+    } else if !setup.damping.is_empty() {
+        Some("damping zones")
+    } else if !setup.body.reference.is_empty() || setup.particles.count(Kind::Body) > 0 {
+        Some("a body")
+    } else if setup.particles.count(Kind::Fluid) == 0 {
+        Some("no fluid")
+    } else if s.boundary != BoundaryModel::Dbc {
+        Some("mDBC")
+    } else if s.density_diffusion == DensityDiffusion::Antuono && s.delta > 0.0 {
+        Some("Antuono diffusion")
+    } else if s.shifting.is_some() {
+        Some("particle shifting")
+    } else if s.gravity_ramp.is_some() {
+        Some("a gravity ramp")
+    } else {
+        None
+    }
+}
+
+/// A run's state on the GPU and the stages that step it.
+pub struct GpuResident {
+    pairs: GpuPairs,
+    grid: Grid,
+    n: usize,
+    rho0: f64,
+    template: Particles,
+    states: [StateBuffers; 2],
+    sorter: Sorter,
+    integrator: Integrator,
+    pair_bind: [wgpu::BindGroup; 2],
+    pair_groups: (u32, u32),
+    report: wgpu::Buffer,
+    _keep: Vec<wgpu::Buffer>,
+}
+
+impl std::fmt::Debug for GpuResident {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "GpuResident({}, {} particles)", self.adapter(), self.n)
+    }
+}
+
+/// What a batch did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Batch {
+    /// The time step of each step taken.
+    pub dts: Vec<f64>,
+    /// The first step whose state failed a check, if any (the run froze after it).
+    pub flagged_step: Option<u64>,
+    /// Whether that was the time step collapsing (else a particle's state).
+    pub time_step_collapsed: bool,
+}
+
+impl GpuResident {
+    /// Uploads `parts` and builds the stages for a case `unsupported` accepts, with the
+    /// grid covering `domain` (particles leaving it stop the run).
+    pub fn new(
+        pairs: GpuPairs,
+        parts: &Particles,
+        scheme: &SchemeSpec,
+        constants: &Constants,
+        k: &PairConstants,
+        domain: Bounds,
+        dt_floor: f64,
+    ) -> Result<Self, SphError> {
+        let ctx = &pairs.ctx;
+        let stage_limit = ctx.limits.max_storage_buffers_per_shader_stage;
+        if stage_limit < STORAGE_BUFFERS_NEEDED {
+            return Err(SphError::invalid(
+                "backend",
+                format!(
+                    "the adapter binds {stage_limit} storage buffers per shader stage, the resident GPU step needs {STORAGE_BUFFERS_NEEDED}"
+                ),
+            ));
+        }
+        let n = parts.len();
+        let grid = Grid::covering(
+            domain.lo,
+            domain.hi,
+            constants.kernel.support(),
+            scheme.cells_per_support,
+        )?;
+        pairs.check_limits(n, grid.keys())?;
+        let d = &ctx.device;
+        let states = [StateBuffers::new(d, n), StateBuffers::new(d, n)];
+        let cell = grid.cell as f32;
+        let sorter = Sorter::new(ctx, n, grid.dims, cell, &states)?;
+        let acc = storage_buffer(d, "acc", n as u64 * 16);
+        let nu = storage_buffer(d, "nu", n as u64 * 4);
+        let props = storage_buffer(d, "props", n as u64 * 16);
+        let grad = storage_buffer(d, "grad (unused)", 16);
+        let max = ctx.limits.max_compute_workgroups_per_dimension;
+        let g = workgroups(n, WORKGROUP, max);
+        let eos = &constants.eos;
+        let rho0 = eos.rho0;
+        let pair_params = Params::new(k, grid.dims, n, n, g.2, rho0 as f32);
+        let pair_uniform = uniform_buffer(d, &ctx.queue, "pair params", &pair_params);
+        let pair_bind = [0, 1].map(|s| {
+            let st = &states[s];
+            bind(
+                d,
+                &pairs.pipeline,
+                "pair terms (resident)",
+                &[
+                    (0, &pair_uniform),
+                    (1, &st.pos),
+                    (2, &st.vel),
+                    (3, &props),
+                    (4, &st.cell),
+                    (5, &sorter.key_start),
+                    (6, &acc),
+                    (7, &nu),
+                    (8, &grad),
+                ],
+            )
+        });
+        let ext = [0, 1, 2].map(|a| (domain.hi[a] - domain.lo[a]) as f32);
+        let [lo, hi] = scheme.density_band;
+        let params = StepParams {
+            n: n as u32,
+            floor_boundary: scheme.boundary_density_floor as u32,
+            h: constants.h as f32,
+            cfl: scheme.cfl as f32,
+            fixed_dt: scheme.fixed_dt.unwrap_or(0.0) as f32,
+            dt_visc: scheme
+                .viscous_time_step_limit(constants.h)
+                .unwrap_or(f64::MAX)
+                .min(3.0e38) as f32,
+            gravity: constants.gravity as f32,
+            rho0: rho0 as f32,
+            b: eos.b as f32,
+            c0: eos.c0 as f32,
+            gamma: eos.gamma as f32,
+            dt_floor: dt_floor as f32,
+            band_lo: ((lo - 1.0) * rho0) as f32,
+            band_hi: ((hi - 1.0) * rho0) as f32,
+            cell,
+            ext_x: ext[0],
+            ext_y: ext[1],
+            ext_z: ext[2],
+            ..Default::default()
+        };
+        let integrator = Integrator::new(
+            ctx,
+            params,
+            &states,
+            &PairArrays {
+                acc: &acc,
+                nu: &nu,
+                props: &props,
+            },
+            BATCH,
+        )?;
+        let report = storage_buffer(d, "report", 32 + BATCH as u64 * 4);
+        let mut me = Self {
+            grid,
+            n,
+            rho0,
+            template: Particles::default(),
+            states,
+            sorter,
+            integrator,
+            pair_bind,
+            pair_groups: (g.0, g.1),
+            report,
+            _keep: vec![acc, nu, props, grad, pair_uniform],
+            pairs,
+        };
+        me.upload(parts)?;
+        Ok(me)
+    }
+
+    /// The adapter, for messages.
+    pub fn adapter(&self) -> &str {
+        &self.pairs.ctx.adapter
+    }
+
+    /// GPU bytes per particle: two state sets (the sort gathers from one into the
+    /// other), the pair kernel's properties and outputs, the sort's scratch arrays, and
+    /// the key starts spread over the particles.
+    pub fn bytes_per_particle(&self) -> f64 {
+        (2 * StateBuffers::BYTES + 16 + 16 + 4 + Sorter::BYTES_PER_PARTICLE) as f64
+            + Integrator::BYTES_PER_PARTICLE
+            + (self.grid.keys() + 1) as f64 * 4.0 / self.n as f64
+    }
+
+    /// Replaces the GPU state by `parts` (same count), e.g. after a checkpoint restore.
+    pub fn upload(&mut self, parts: &Particles) -> Result<(), SphError> {
+        if parts.len() != self.n {
+            return Err(SphError::invalid(
+                "particles",
+                format!("{} particles for a GPU state of {}", parts.len(), self.n),
+            ));
+        }
+        let grid = &self.grid;
+        let mut cell = Vec::with_capacity(self.n);
+        let mut pos = Vec::with_capacity(self.n);
+        let mut vel = Vec::with_capacity(self.n);
+        let mut pos0 = Vec::with_capacity(self.n);
+        for i in 0..self.n {
+            let p = parts.pos[i];
+            let c = grid.cell_of(p);
+            let corner = grid.corner(c);
+            let kind = match parts.kind[i] {
+                Kind::Fluid => 0,
+                _ => 1,
+            };
+            cell.push([c[0] as i32, c[1] as i32, c[2] as i32, kind]);
+            pos.push([
+                (p[0] - corner[0]) as f32,
+                (p[1] - corner[1]) as f32,
+                (p[2] - corner[2]) as f32,
+                c[0] as f32,
+            ]);
+            let v = parts.vel[i];
+            vel.push([
+                v[0] as f32,
+                v[1] as f32,
+                v[2] as f32,
+                (parts.rho[i] - self.rho0) as f32,
+            ]);
+            pos0.push([0.0, 0.0, 0.0, parts.mass[i] as f32]);
+        }
+        let ids: Vec<u32> = (0..self.n as u32).collect();
+        let q = &self.pairs.ctx.queue;
+        let s = &self.states[0];
+        q.write_buffer(&s.cell, 0, bytemuck::cast_slice(&cell));
+        q.write_buffer(&s.pos, 0, bytemuck::cast_slice(&pos));
+        q.write_buffer(&s.vel, 0, bytemuck::cast_slice(&vel));
+        q.write_buffer(&s.pos0, 0, bytemuck::cast_slice(&pos0));
+        q.write_buffer(&s.vel0, 0, bytemuck::cast_slice(&vel));
+        q.write_buffer(&s.id, 0, bytemuck::cast_slice(&ids));
+        self.template = parts.clone();
+        Ok(())
+    }
+
+    /// Records one evaluation: sort state `from` into 1 − `from`, properties, pairs.
+    fn encode_evaluation(&self, enc: &mut wgpu::CommandEncoder, from: usize) -> usize {
+        self.sorter.encode(enc, from);
+        let to = 1 - from;
+        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("pair terms"),
+            timestamp_writes: None,
+        });
+        self.integrator.encode_props(&mut pass, to);
+        pass.set_pipeline(&self.pairs.pipeline);
+        pass.set_bind_group(0, &self.pair_bind[to], &[]);
+        pass.dispatch_workgroups(self.pair_groups.0, self.pair_groups.1, 1);
+        to
+    }
+
+    /// Takes up to `steps` steps (at most one batch) from step number `first`.
+    pub fn run_batch(&mut self, first: u64, steps: usize) -> Result<Batch, SphError> {
+        let steps = steps.min(BATCH);
+        let ctx = &self.pairs.ctx;
+        self.integrator.start_batch(&ctx.queue, first as u32);
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("resident steps"),
+            });
+        for _ in 0..steps {
+            // the state is in set 0 at the start of a step
+            let half = self.encode_evaluation(&mut enc, 0);
+            {
+                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some("time step and predictor"),
+                    timestamp_writes: None,
+                });
+                self.integrator.encode_predict(&mut pass, half);
+            }
+            let end = self.encode_evaluation(&mut enc, half);
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("corrector"),
+                timestamp_writes: None,
+            });
+            self.integrator.encode_correct(&mut pass, end);
+        }
+        let i = &self.integrator;
+        enc.copy_buffer_to_buffer(&i.clock, 0, &self.report, 0, 16);
+        enc.copy_buffer_to_buffer(&i.flags, 0, &self.report, 16, 16);
+        enc.copy_buffer_to_buffer(&i.dts, 0, &self.report, 32, steps as u64 * 4);
+        ctx.queue.submit([enc.finish()]);
+        let data = read_back(ctx, &self.report, 32 + steps as u64 * 4)?;
+        let clock: Clock = bytemuck::pod_read_unaligned(&data[..16]);
+        let flags: [u32; 4] = bytemuck::pod_read_unaligned(&data[16..32]);
+        let dts: &[f32] = bytemuck::cast_slice(&data[32..]);
+        let done = (clock.step as u64).saturating_sub(first) as usize;
+        Ok(Batch {
+            dts: dts[..done.min(steps)].iter().map(|&x| x as f64).collect(),
+            flagged_step: (flags[0] != NONE).then_some(flags[0] as u64),
+            time_step_collapsed: flags[2] & 2 != 0,
+        })
+    }
+
+    /// The particles as they are on the GPU, in its order (identities, kinds and
+    /// masses from the uploaded set).
+    pub fn download(&self) -> Result<Particles, SphError> {
+        let ctx = &self.pairs.ctx;
+        let s = &self.states[0];
+        let n = self.n as u64;
+        let cell = read_back(ctx, &s.cell, n * 16)?;
+        let pos = read_back(ctx, &s.pos, n * 16)?;
+        let vel = read_back(ctx, &s.vel, n * 16)?;
+        let ids = read_back(ctx, &s.id, n * 4)?;
+        let cell: &[[i32; 4]] = bytemuck::cast_slice(&cell);
+        let pos: &[[f32; 4]] = bytemuck::cast_slice(&pos);
+        let vel: &[[f32; 4]] = bytemuck::cast_slice(&vel);
+        let ids: &[u32] = bytemuck::cast_slice(&ids);
+        let t = &self.template;
+        let mut out = Particles::default();
+        for k in 0..self.n {
+            let src = ids[k] as usize;
+            let c = cell[k];
+            let corner =
+                self.grid
+                    .corner([c[0].max(0) as u32, c[1].max(0) as u32, c[2].max(0) as u32]);
+            let p = pos[k];
+            let v = vel[k];
+            out.pos.push([
+                corner[0] + p[0] as f64,
+                corner[1] + p[1] as f64,
+                corner[2] + p[2] as f64,
+            ]);
+            out.vel.push([v[0] as f64, v[1] as f64, v[2] as f64]);
+            out.rho.push(self.rho0 + v[3] as f64);
+            out.mass.push(t.mass[src]);
+            out.kind.push(t.kind[src]);
+            out.id.push(t.id[src]);
+            out.body.push(t.body[src]);
+            out.ghost.push(t.ghost[src]);
+        }
+        Ok(out)
+    }
+}
