@@ -143,6 +143,11 @@ pub struct SchemeSpec {
     /// Backend of the pair terms: "cpu", "gpu" or "auto" (a GPU if one exists) ["cpu"].
     #[serde(default)]
     pub backend: crate::gpu::Backend,
+    /// On the GPU backend, run the whole step there when the case allows it (see
+    /// `gpu::resident`); false evaluates only the pair terms on the GPU and integrates
+    /// on the host, as every case the resident step does not cover does [true].
+    #[serde(default = "d_true")]
+    pub gpu_whole_step: bool,
     /// Particle shifting coefficient A of δr = −A h |v| dt ∇C (Lind et al. 2012), or
     /// none [none]. DualSPHysics's usual value is 2.
     #[serde(default)]
@@ -173,6 +178,7 @@ impl SchemeSpec {
             cells_per_support: d_cells(),
             boundary: BoundaryModel::default(),
             backend: crate::gpu::Backend::default(),
+            gpu_whole_step: true,
             shifting: None,
         }
     }

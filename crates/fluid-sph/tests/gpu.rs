@@ -49,6 +49,15 @@ fn with_backend(setup: &Setup, backend: Backend) -> Simulation {
     Simulation::new(s).unwrap()
 }
 
+/// The GPU evaluating only the pair terms over the host's view.
+fn pair_stage(setup: &Setup) -> Simulation {
+    let mut s = setup.clone();
+    s.scheme.gpu_whole_step = false;
+    let sim = with_backend(&s, Backend::Gpu);
+    assert!(sim.backend_name().contains("pair terms only"));
+    sim
+}
+
 /// Largest |a − b| over the largest |a|, for vectors and scalars.
 fn relative_difference(a: &[[f32; 3]], b: &[[f32; 3]], da: &[f32], db: &[f32]) -> (f64, f64) {
     let scale = a
@@ -70,8 +79,7 @@ fn relative_difference(a: &[[f32; 3]], b: &[[f32; 3]], da: &[f32], db: &[f32]) -
 
 fn rates_agree(setup: Setup, steps: usize, what: &str) {
     let mut cpu = with_backend(&setup, Backend::Cpu);
-    let mut gpu = with_backend(&setup, Backend::Gpu);
-    assert!(gpu.backend_name().starts_with("gpu"));
+    let mut gpu = pair_stage(&setup);
     let mut drv = AtRest(0);
     for _ in 0..steps {
         cpu.step(&mut drv).unwrap();
@@ -114,7 +122,7 @@ fn a_gpu_run_follows_the_cpu_run() {
     let dx = scheme.dx;
     let setup = db.setup(scheme);
     let mut cpu = with_backend(&setup, Backend::Cpu);
-    let mut gpu = with_backend(&setup, Backend::Gpu);
+    let mut gpu = pair_stage(&setup);
     let mut drv = AtRest(0);
     for _ in 0..150 {
         cpu.step(&mut drv).unwrap();
@@ -178,7 +186,7 @@ fn the_gpu_keeps_its_accuracy_500_m_from_the_origin() {
         .push([0.0, 0.0, 0.0], 1000.0, 1.0, fluid_sph::Kind::Wall);
     let n = near.particles.len();
     let (ac, dc) = with_backend(&near, Backend::Cpu).evaluate_rates().unwrap();
-    let (ag, dg) = with_backend(&far, Backend::Gpu).evaluate_rates().unwrap();
+    let (ag, dg) = pair_stage(&far).evaluate_rates().unwrap();
     let (ea, ed) = relative_difference(&ac, &ag[..n], &dc, &dg[..n]);
     eprintln!(
         "GPU at 490 m against the CPU at the origin: acceleration {ea:.2e}, dρ/dt {ed:.2e} (relative)"
@@ -241,32 +249,18 @@ fn state_difference(a: &Simulation, b: &Simulation) -> (f64, f64, f64) {
     (dp / a.constants.dx, dv, dr)
 }
 
-/// The resident GPU step (binning, sort, pair terms, time step, predictor, corrector
-/// all on the GPU) against the CPU backend on a 3-D dam break with walls: after 120
-/// steps in batches the particle fields agree within f32 tolerance, and so do the time
-/// steps; a second GPU run gives the same state bit for bit (the sort is deterministic).
-#[test]
-fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
-    if !adapter_present() {
-        return;
-    }
-    let db = DamBreak::koshizuka_oka(
-        8,
-        Layout::ThreeD {
-            width: 0.0912,
-            half: false,
-        },
-    );
-    let setup = db.setup(db.scheme());
-    let mut cpu = with_backend(&setup, Backend::Cpu);
-    let mut gpu = with_backend(&setup, Backend::Gpu);
+/// Runs `steps` steps of `setup` on the CPU and, whole step resident, on the GPU, and
+/// checks that the particle fields agree within f32 tolerance and the clocks within
+/// 1e-5; returns the GPU run.
+fn whole_step_agrees(setup: &Setup, steps: u64, what: &str) -> Simulation {
+    let mut cpu = with_backend(setup, Backend::Cpu);
+    let mut gpu = with_backend(setup, Backend::Gpu);
     assert!(
         gpu.backend_name().contains("whole step"),
-        "{}",
+        "{what}: {}",
         gpu.backend_name()
     );
     let mut drv = AtRest(0);
-    let steps = 120;
     cpu.advance(steps, &mut drv).unwrap();
     gpu.advance(steps, &mut drv).unwrap();
     assert_eq!(gpu.steps(), steps);
@@ -278,23 +272,83 @@ fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
         .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
         .fold(0.0, f64::max);
     eprintln!(
-        "{} particles, {steps} steps (t = {:.4} s, GPU {:.4} s): position {dp:.2e} dx, velocity {dv:.2e} m/s of {speed:.3}, density {dr:.2e} kg/m³; GPU {:.0} bytes per particle",
+        "{what}: {} particles, {steps} steps (t = {:.4} s, GPU {:.4} s): position {dp:.2e} dx, velocity {dv:.2e} m/s of {speed:.3}, density {dr:.2e} kg/m³; GPU {:.0} bytes per particle",
         cpu.particles().len(),
         cpu.time(),
         gpu.time(),
         gpu.resident_gpu_bytes_per_particle().unwrap()
     );
-    assert!(speed > 0.1, "the column has started to fall");
-    assert!((cpu.time() - gpu.time()).abs() < 1e-5 * cpu.time());
-    assert!(dp < 1e-3, "{dp:e} dx");
-    assert!(dv < 1e-3 * speed, "{dv:e} m/s");
-    assert!(dr < 0.05, "{dr:e} kg/m³");
-    let mut again = with_backend(&setup, Backend::Gpu);
-    again.advance(steps, &mut drv).unwrap();
+    assert!(
+        (cpu.time() - gpu.time()).abs() < 1e-5 * cpu.time(),
+        "{what}: clocks"
+    );
+    assert!(dp < 1e-3, "{what}: {dp:e} dx");
+    assert!(dv < 1e-3 * speed.max(0.01), "{what}: {dv:e} m/s");
+    assert!(dr < 0.05, "{what}: {dr:e} kg/m³");
+    gpu
+}
+
+/// The resident GPU step (binning, sort, pair terms, time step, predictor, corrector,
+/// damping zones, periodic wrap, mirror planes and checks all on the GPU) against the
+/// CPU backend: a 3-D dam break with walls (and a second GPU run repeats it bit for
+/// bit: the sort is deterministic), its half with the y = 0 symmetry plane, the
+/// periodic dam-break slab with a damping zone over the column, and a still tank
+/// slab halved by a symmetry plane at x = const.
+#[test]
+fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
+    if !adapter_present() {
+        return;
+    }
+    let wide = |half| {
+        let db = DamBreak::koshizuka_oka(
+            8,
+            Layout::ThreeD {
+                width: 0.0912,
+                half,
+            },
+        );
+        db.setup(db.scheme())
+    };
+    let full = wide(false);
+    let gpu = whole_step_agrees(&full, 120, "3-D dam break");
+    let mut again = with_backend(&full, Backend::Gpu);
+    again.advance(120, &mut AtRest(0)).unwrap();
     assert_eq!(
         again.particles(),
         gpu.particles(),
         "GPU runs repeat exactly"
+    );
+    whole_step_agrees(
+        &wide(true),
+        120,
+        "3-D dam break, half with a mirror at y = 0",
+    );
+    let db = DamBreak::koshizuka_oka(20, Layout::Slab { layers: 1 });
+    let mut slab = db.setup(db.scheme());
+    slab.damping.push(fluid_sph::DampingZone {
+        axis: fluid_sph::Axis::X,
+        start: 0.0,
+        end: db.column,
+        strength: 20.0,
+    });
+    whole_step_agrees(&slab, 150, "dam-break slab (periodic y), damping zone");
+    let tank = HydrostaticTank::adami(0.1);
+    let mut scheme = tank.scheme();
+    scheme.gravity_ramp = None;
+    let mut still = tank.setup(scheme);
+    let mid = 0.5 * tank.width;
+    let p = still.particles.pos.clone();
+    still.particles.retain(|i| p[i][0] > mid);
+    still.conditions.push(fluid_sph::DomainCondition::Mirror {
+        axis: fluid_sph::Axis::X,
+        position: mid,
+        side: 1.0,
+    });
+    still.domain = None;
+    whole_step_agrees(
+        &still,
+        100,
+        "still tank slab, half with a mirror at x = const",
     );
 }
 

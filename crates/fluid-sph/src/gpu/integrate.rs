@@ -42,6 +42,10 @@ pub(crate) struct StepParams {
     pub ext_x: f32,
     pub ext_y: f32,
     pub ext_z: f32,
+    pub cell_y: f32,
+    pub periodic_y: u32,
+    pub mirror: u32,
+    pub zones: u32,
 }
 
 /// The storage block `Clock` of the shader.
@@ -61,12 +65,16 @@ pub(crate) struct Integrator {
     dt_final: wgpu::ComputePipeline,
     predict: wgpu::ComputePipeline,
     correct: wgpu::ComputePipeline,
+    boundaries: wgpu::ComputePipeline,
+    check: wgpu::ComputePipeline,
     advance: wgpu::ComputePipeline,
     props_bind: [wgpu::BindGroup; 2],
     dt_partial_bind: [wgpu::BindGroup; 2],
     dt_final_bind: wgpu::BindGroup,
     predict_bind: [wgpu::BindGroup; 2],
     correct_bind: [wgpu::BindGroup; 2],
+    boundaries_bind: [wgpu::BindGroup; 2],
+    check_bind: [wgpu::BindGroup; 2],
     advance_bind: wgpu::BindGroup,
     particle_groups: (u32, u32),
     reduce_groups: (u32, u32),
@@ -90,14 +98,16 @@ pub(crate) struct PairArrays<'a> {
 }
 
 impl Integrator {
-    /// The step for `params` (its `row_width` and `groups` are filled in here), over the
-    /// two state sets, for batches of up to `batch` steps.
+    /// The step for `params` (its `row_width`, `groups` and `zones` are filled in
+    /// here), over the two state sets, for batches of up to `batch` steps, with damping
+    /// `zones` (axis, start, end, σ_max; positions from the grid's origin).
     pub fn new(
         ctx: &GpuContext,
         mut params: StepParams,
         states: &[StateBuffers; 2],
         pairs: &PairArrays,
         batch: usize,
+        zones: &[[f32; 4]],
     ) -> Result<Self, SphError> {
         let d = &ctx.device;
         let max = ctx.limits.max_compute_workgroups_per_dimension;
@@ -111,16 +121,30 @@ impl Integrator {
                 "dt_final",
                 "predict",
                 "correct",
+                "boundaries",
+                "check",
                 "advance",
             ],
         )?;
-        let [props, dt_partial, dt_final, predict, correct, advance] =
-            <[wgpu::ComputePipeline; 6]>::try_from(p).expect("six entry points");
+        let [
+            props,
+            dt_partial,
+            dt_final,
+            predict,
+            correct,
+            boundaries,
+            check,
+            advance,
+        ] = <[wgpu::ComputePipeline; 8]>::try_from(p).expect("eight entry points");
         let n = params.n as usize;
         let particle_groups = workgroups(n, WORKGROUP, max);
         let reduce_groups = workgroups(n, REDUCE as u32, max);
         params.row_width = particle_groups.2;
         params.groups = n.div_ceil(REDUCE).max(1) as u32;
+        params.zones = zones.len() as u32;
+        let zone_buffer = storage_buffer(d, "damping zones", zones.len() as u64 * 16);
+        ctx.queue
+            .write_buffer(&zone_buffer, 0, bytemuck::cast_slice(zones));
         let uniform = uniform_buffer(d, &ctx.queue, "step params", &params);
         let clock = storage_buffer(d, "clock", std::mem::size_of::<Clock>() as u64);
         let flags = storage_buffer(d, "flags", 16);
@@ -195,6 +219,37 @@ impl Integrator {
                     (4, &st.vel),
                     (6, &st.vel0),
                     (7, pairs.acc),
+                ],
+            )
+        });
+        let boundaries_bind = [0, 1].map(|s| {
+            let st = &states[s];
+            bind(
+                d,
+                &boundaries,
+                "boundaries",
+                &[
+                    (0, &uniform),
+                    (1, &clock),
+                    (2, &st.cell),
+                    (3, &st.pos),
+                    (4, &st.vel),
+                    (14, &zone_buffer),
+                ],
+            )
+        });
+        let check_bind = [0, 1].map(|s| {
+            let st = &states[s];
+            bind(
+                d,
+                &check,
+                "check",
+                &[
+                    (0, &uniform),
+                    (1, &clock),
+                    (2, &st.cell),
+                    (3, &st.pos),
+                    (4, &st.vel),
                     (12, &flags),
                     (13, &st.id),
                 ],
@@ -207,19 +262,23 @@ impl Integrator {
             dt_final,
             predict,
             correct,
+            boundaries,
+            check,
             advance,
             props_bind,
             dt_partial_bind,
             dt_final_bind,
             predict_bind,
             correct_bind,
+            boundaries_bind,
+            check_bind,
             advance_bind,
             particle_groups: (particle_groups.0, particle_groups.1),
             reduce_groups: (reduce_groups.0, reduce_groups.1),
             clock,
             flags,
             dts,
-            _keep: vec![uniform, partials],
+            _keep: vec![uniform, partials, zone_buffer],
         })
     }
 
@@ -258,11 +317,23 @@ impl Integrator {
         pass.dispatch_workgroups(self.particle_groups.0, self.particle_groups.1, 1);
     }
 
-    /// Records the corrector on state `s` and the step count.
+    /// Records the corrector on state `s`.
     pub fn encode_correct(&self, pass: &mut wgpu::ComputePass, s: usize) {
         pass.set_pipeline(&self.correct);
         pass.set_bind_group(0, &self.correct_bind[s], &[]);
         pass.dispatch_workgroups(self.particle_groups.0, self.particle_groups.1, 1);
+    }
+
+    /// Records the damping zones, mirror reflections, checks and step count on state
+    /// `s` (after the body has been placed at the step's end).
+    pub fn encode_finish(&self, pass: &mut wgpu::ComputePass, s: usize) {
+        let (gx, gy) = self.particle_groups;
+        pass.set_pipeline(&self.boundaries);
+        pass.set_bind_group(0, &self.boundaries_bind[s], &[]);
+        pass.dispatch_workgroups(gx, gy, 1);
+        pass.set_pipeline(&self.check);
+        pass.set_bind_group(0, &self.check_bind[s], &[]);
+        pass.dispatch_workgroups(gx, gy, 1);
         pass.set_pipeline(&self.advance);
         pass.set_bind_group(0, &self.advance_bind, &[]);
         pass.dispatch_workgroups(1, 1, 1);
@@ -281,6 +352,7 @@ mod tests {
             cfl: Float, fixed_dt: Float, dt_visc: Float, gravity: Float, rho0: Float,
             b: Float, c0: Float, gamma: Float, dt_floor: Float, band_lo: Float,
             band_hi: Float, cell: Float, ext_x: Float, ext_y: Float, ext_z: Float,
+            cell_y: Float, periodic_y: Uint, mirror: Uint, zones: Uint,
         ];
         super::super::check_block(SHADER, "StepParams", size_of::<StepParams>(), &step);
         let clock = crate::block_fields![Clock;

@@ -7,8 +7,11 @@
 // - `predict`: the state at n is saved, v^{n+½} = v^n + ½dt a^n, r^{n+½} = r^n + ½dt v^n,
 //   ρ^{n+½} = ρ^n + ½dt Dρ^n (boundary particles: density only, floored at ρ₀ if asked);
 // - `correct`: v^{n+1} = v^n + dt a^{n+½}, r^{n+1} = r^{n+½} + ½dt v^{n+1},
-//   ρ^{n+1} = ρ^n + dt Dρ^{n+½}, then the stability checks (non-finite values, density
-//   outside the band, fluid outside the domain), which flag the step and the particle;
+//   ρ^{n+1} = ρ^n + dt Dρ^{n+½};
+// - `boundaries`: damping zones (v ← v·exp(−σ ξ² dt), damping.rs), then reflection at
+//   the symmetry planes (the periodic wrap happens in the next binning);
+// - `check`: non-finite values, density outside the band, fluid outside the domain
+//   flag the step and the particle;
 // - `advance`: step count, and the freeze once something was flagged.
 // Densities are stored as ρ − ρ₀ and positions as offsets from their cell's corner.
 
@@ -35,6 +38,12 @@ struct StepParams {
     ext_x: f32,
     ext_y: f32,
     ext_z: f32,
+    cell_y: f32,
+    // 1: periodic in y (no domain check along y)
+    periodic_y: u32,
+    // bit 0: a symmetry plane at x = 0, bit 1 at y = 0
+    mirror: u32,
+    zones: u32,
 }
 
 struct Clock {
@@ -70,6 +79,8 @@ const NONE: u32 = 0xffffffffu;
 // (first flagged step, smallest flagged identity, reasons: 1 state, 2 time step)
 @group(0) @binding(12) var<storage, read_write> flags: array<atomic<u32>, 4>;
 @group(0) @binding(13) var<storage, read_write> ids: array<u32>;
+// damping zones (axis, start, end, σ_max), positions from the grid's origin
+@group(0) @binding(14) var<storage, read_write> zones: array<vec4<f32>>;
 
 fn index(gid: vec3<u32>) -> u32 {
     return gid.y * K.row_width + gid.x;
@@ -210,10 +221,6 @@ fn predict(@builtin(global_invocation_id) gid: vec3<u32>) {
     vel[i] = vec4<f32>(nv, d);
 }
 
-fn finite(x: f32) -> bool {
-    return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
-}
-
 @compute @workgroup_size(64)
 fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = index(gid);
@@ -223,27 +230,82 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     let dt = clock.dt;
     let v0 = vel0[i];
     let a = acc[i];
-    let c = cell[i];
     var d = v0.w + dt * a.w;
-    var p = pos[i];
-    var nv = v0.xyz;
-    if c.w != 0 {
+    if cell[i].w != 0 {
         if K.floor_boundary != 0u && d < 0.0 {
             d = 0.0;
         }
-        vel[i] = vec4<f32>(v0.xyz, d);
-    } else {
-        nv = v0.xyz + dt * vec3<f32>(a.x, a.y, a.z - K.gravity);
-        p = vec4<f32>(p.xyz + 0.5 * dt * nv, p.w);
-        pos[i] = p;
-        vel[i] = vec4<f32>(nv, d);
+        vel[i] = vec4<f32>(vel[i].xyz, d);
+        return;
     }
-    var bad = !(finite(p.x) && finite(p.y) && finite(p.z) && finite(nv.x) && finite(nv.y)
-        && finite(nv.z) && finite(d));
+    let nv = v0.xyz + dt * vec3<f32>(a.x, a.y, a.z - K.gravity);
+    let p = pos[i];
+    pos[i] = vec4<f32>(p.xyz + 0.5 * dt * nv, p.w);
+    vel[i] = vec4<f32>(nv, d);
+}
+
+// position from the grid's origin
+fn absolute(c: vec4<i32>, p: vec4<f32>) -> vec3<f32> {
+    return vec3<f32>(f32(c.x) * K.cell, f32(c.y) * K.cell_y, f32(c.z) * K.cell) + p.xyz;
+}
+
+@compute @workgroup_size(64)
+fn boundaries(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = index(gid);
+    if i >= K.n || clock.frozen != 0u || cell[i].w != 0 {
+        return;
+    }
+    let c = cell[i];
+    var p = pos[i];
+    var v = vel[i];
+    let x = absolute(c, p);
+    var f = 1.0;
+    for (var z = 0u; z < K.zones; z++) {
+        let zone = zones[z];
+        let xi = clamp((x[u32(zone.x)] - zone.y) / (zone.z - zone.y), 0.0, 1.0);
+        if xi > 0.0 {
+            f *= exp(-zone.w * xi * xi * clock.dt);
+        }
+    }
+    if f < 1.0 {
+        v = vec4<f32>(v.xyz * f, v.w);
+    }
+    // reflection across a symmetry plane: the offset is rewritten so that the
+    // position is mirrored, the next binning finds its cell
+    if (K.mirror & 1u) != 0u && x.x < 0.0 {
+        p.x = -x.x - f32(c.x) * K.cell;
+        v.x = -v.x;
+    }
+    if (K.mirror & 2u) != 0u && x.y < 0.0 {
+        p.y = -x.y - f32(c.y) * K.cell_y;
+        v.y = -v.y;
+    }
+    pos[i] = p;
+    vel[i] = v;
+}
+
+fn finite(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
+}
+
+@compute @workgroup_size(64)
+fn check(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = index(gid);
+    if i >= K.n || clock.frozen != 0u {
+        return;
+    }
+    let c = cell[i];
+    let p = pos[i];
+    let v = vel[i];
+    var bad = !(finite(p.x) && finite(p.y) && finite(p.z) && finite(v.x) && finite(v.y)
+        && finite(v.z) && finite(v.w));
     if c.w == 0 && !bad {
-        let x = vec3<f32>(c.xyz) * K.cell + p.xyz;
-        bad = d < K.band_lo || d > K.band_hi || x.x < 0.0 || x.y < 0.0 || x.z < 0.0
-            || x.x > K.ext_x || x.y > K.ext_y || x.z > K.ext_z;
+        let x = absolute(c, p);
+        var outside = x.x < 0.0 || x.z < 0.0 || x.x > K.ext_x || x.z > K.ext_z;
+        if K.periodic_y == 0u {
+            outside = outside || x.y < 0.0 || x.y > K.ext_y;
+        }
+        bad = v.w < K.band_lo || v.w > K.band_hi || outside;
     }
     if bad {
         atomicMin(&flags[0], clock.step);

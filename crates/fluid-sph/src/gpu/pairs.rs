@@ -18,25 +18,29 @@ pub(crate) const WORKGROUP: u32 = 64;
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub(crate) struct Params {
-    h: f32,
-    inv_h: f32,
-    gc: f32,
-    eta2: f32,
-    alpha: f32,
-    laminar4: f32,
-    diffusion: f32,
-    hydrostatic: f32,
-    cell: f32,
-    support2: f32,
-    radius: i32,
-    nx: u32,
-    ny: u32,
-    nz: u32,
-    entries: u32,
-    n_real: u32,
-    row_width: u32,
-    gradient: u32,
-    rho_base: f32,
+    pub(crate) h: f32,
+    pub(crate) inv_h: f32,
+    pub(crate) gc: f32,
+    pub(crate) eta2: f32,
+    pub(crate) alpha: f32,
+    pub(crate) laminar4: f32,
+    pub(crate) diffusion: f32,
+    pub(crate) hydrostatic: f32,
+    pub(crate) cell: f32,
+    pub(crate) support2: f32,
+    pub(crate) radius: i32,
+    pub(crate) nx: u32,
+    pub(crate) ny: u32,
+    pub(crate) nz: u32,
+    pub(crate) entries: u32,
+    pub(crate) n_real: u32,
+    pub(crate) row_width: u32,
+    pub(crate) gradient: u32,
+    pub(crate) rho_base: f32,
+    pub(crate) radius_y: i32,
+    pub(crate) cell_y: f32,
+    pub(crate) periodic_y: u32,
+    pub(crate) mirror: u32,
 }
 
 impl Params {
@@ -71,6 +75,10 @@ impl Params {
             row_width,
             gradient: k.gradient_diffusion as u32,
             rho_base,
+            radius_y: k.radius,
+            cell_y: k.cell,
+            periodic_y: 0,
+            mirror: 0,
         }
     }
 }
@@ -476,7 +484,8 @@ mod tests {
             h: Float, inv_h: Float, gc: Float, eta2: Float, alpha: Float, laminar4: Float,
             diffusion: Float, hydrostatic: Float, cell: Float, support2: Float,
             radius: Sint, nx: Uint, ny: Uint, nz: Uint, entries: Uint, n_real: Uint,
-            row_width: Uint, gradient: Uint, rho_base: Float,
+            row_width: Uint, gradient: Uint, rho_base: Float, radius_y: Sint, cell_y: Float,
+            periodic_y: Uint, mirror: Uint,
         ];
         super::super::check_block(SHADER, "Params", std::mem::size_of::<Params>(), &rust);
     }

@@ -4,7 +4,10 @@
 // only), momentum with Monaghan's artificial viscosity and the optional laminar
 // viscosity, and ν of eq. (13). Positions are f32 offsets from the lower corner of each
 // particle's cell, so large domains keep their accuracy. No atomics: every target sums
-// its own neighbours (deterministic).
+// its own neighbours (deterministic). The host's view carries periodic and mirror
+// images as ghosts; the resident state has none, and the loop wraps the y cells of a
+// periodic slab and reads the cells across a symmetry plane as mirror images (offset
+// and normal velocity reversed: `flip`).
 
 struct Params {
     h: f32,
@@ -31,6 +34,14 @@ struct Params {
     // it is ρ − ρ₀ (the resident state of gpu/resident.rs, which keeps density
     // increments to f32 precision of the offset, not of ρ)
     rho_base: f32,
+    // the y stencil and cell side (the x, z ones where there is no periodicity in y)
+    radius_y: i32,
+    cell_y: f32,
+    // 1: periodic in y over the grid's n_y cells (the resident state; the host's view
+    // has ghost images instead)
+    periodic_y: u32,
+    // bit 0: a symmetry plane at the grid's x = 0, bit 1 at y = 0 (resident state)
+    mirror: u32,
 }
 
 @group(0) @binding(0) var<uniform> P: Params;
@@ -74,11 +85,12 @@ fn row(
     mom: bool,
     diff: bool,
     t_g: vec3<f32>,
+    flip: vec2<f32>,
 ) {
     for (var j = first; j < last; j++) {
         let o = posc[j];
-        let rx = (t_o.x - o.x) + (t_o.w - o.w) * P.cell;
-        let ry = by - o.y;
+        let rx = (t_o.x - flip.x * o.x) + (t_o.w - flip.x * o.w) * P.cell;
+        let ry = by - flip.y * o.y;
         let rz = bz - o.z;
         let r2 = rx * rx + ry * ry + rz * rz;
         if r2 >= P.support2 {
@@ -89,8 +101,8 @@ fn row(
         let q = sqrt(r2) * P.inv_h;
         let w = max(1.0 - 0.5 * q, 0.0);
         let fac = P.gc * w * w * w;
-        let dvx = t_v.x - v.x;
-        let dvy = t_v.y - v.y;
+        let dvx = t_v.x - flip.x * v.x;
+        let dvy = t_v.y - flip.y * v.y;
         let dvz = t_v.z - v.z;
         let vdr = dvx * rx + dvy * ry + dvz * rz;
         let inv = 1.0 / (r2 + P.eta2);
@@ -152,23 +164,49 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
         if z < 0 || z >= i32(P.nz) {
             continue;
         }
-        for (var dy = -r; dy <= r; dy++) {
-            let y = i32(m.y) + dy;
+        let bz = t_o.z - f32(dz) * P.cell;
+        for (var dy = -P.radius_y; dy <= P.radius_y; dy++) {
+            var y = i32(m.y) + dy;
+            var by = t_o.y - f32(dy) * P.cell_y;
+            var fy = 1.0;
+            if P.periodic_y == 1u {
+                y = ((y % i32(P.ny)) + i32(P.ny)) % i32(P.ny);
+            } else if y < 0 && (P.mirror & 2u) != 0u {
+                // cell −1 − y seen across the plane y = 0
+                y = -1 - y;
+                by = t_o.y - f32(dy + 1) * P.cell_y;
+                fy = -1.0;
+            }
             if y < 0 || y >= i32(P.ny) {
                 continue;
             }
-            let by = t_o.y - f32(dy) * P.cell;
-            let bz = t_o.z - f32(dz) * P.cell;
+            let yu = u32(y);
+            let zu = u32(z);
             let x0 = u32(max(i32(m.x) - r, 0));
             let x1 = u32(min(i32(m.x) + r, i32(P.nx) - 1));
+            let flip = vec2<f32>(1.0, fy);
             // fluid sources
-            let fa = key_start[key(x0, u32(y), u32(z), 0u)];
-            let fb = key_start[key(x1, u32(y), u32(z), 0u) + 1u];
-            row(&s, fa, fb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff, t_g);
+            let fa = key_start[key(x0, yu, zu, 0u)];
+            let fb = key_start[key(x1, yu, zu, 0u) + 1u];
+            row(&s, fa, fb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff, t_g, flip);
             if kind == 0u {
-                let ba = key_start[key(x0, u32(y), u32(z), 1u)];
-                let bb = key_start[key(x1, u32(y), u32(z), 1u) + 1u];
-                row(&s, ba, bb, t_o, t_v, t_p, by, bz, true, false, t_g);
+                let ba = key_start[key(x0, yu, zu, 1u)];
+                let bb = key_start[key(x1, yu, zu, 1u) + 1u];
+                row(&s, ba, bb, t_o, t_v, t_p, by, bz, true, false, t_g, flip);
+            }
+            // cells 0 … r − x − 1 seen across the plane x = 0
+            let xm = r - i32(m.x) - 1;
+            if (P.mirror & 1u) != 0u && xm >= 0 {
+                let xe = u32(min(xm, i32(P.nx) - 1));
+                let mflip = vec2<f32>(-1.0, fy);
+                let ma = key_start[key(0u, yu, zu, 0u)];
+                let mb = key_start[key(xe, yu, zu, 0u) + 1u];
+                row(&s, ma, mb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff, t_g, mflip);
+                if kind == 0u {
+                    let na = key_start[key(0u, yu, zu, 1u)];
+                    let nb = key_start[key(xe, yu, zu, 1u) + 1u];
+                    row(&s, na, nb, t_o, t_v, t_p, by, bz, true, false, t_g, mflip);
+                }
             }
         }
     }

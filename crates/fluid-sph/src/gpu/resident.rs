@@ -13,7 +13,8 @@ use super::sort::{Sorter, StateBuffers};
 use super::{bind, read_back, storage_buffer, uniform_buffer, workgroups};
 use crate::SphError;
 use crate::cpu::pairs::PairConstants;
-use crate::grid::Grid;
+use crate::damping::DampingZone;
+use crate::ghosts::{Axis, DomainCondition};
 use crate::particles::{Kind, Particles};
 use crate::scheme::{BoundaryModel, Constants, DensityDiffusion, SchemeSpec};
 use crate::simulation::{Bounds, Setup};
@@ -28,10 +29,29 @@ const STORAGE_BUFFERS_NEEDED: u32 = 8;
 /// Why `setup` cannot run resident on the GPU, or `None` if it can.
 pub fn unsupported(setup: &Setup) -> Option<&'static str> {
     let s = &setup.scheme;
-    if !setup.conditions.is_empty() {
-        Some("periodic or mirror conditions")
-    } else if !setup.damping.is_empty() {
-        Some("damping zones")
+    let mut periodic_y = false;
+    let mut mirror_y = false;
+    for c in &setup.conditions {
+        match *c {
+            DomainCondition::Periodic { axis: Axis::Y, .. } if !periodic_y => periodic_y = true,
+            DomainCondition::Periodic { .. } => return Some("periodicity other than along y"),
+            DomainCondition::Mirror {
+                axis: Axis::X,
+                side,
+                ..
+            } if side > 0.0 => {}
+            DomainCondition::Mirror {
+                axis: Axis::Y,
+                side,
+                ..
+            } if side > 0.0 => mirror_y = true,
+            DomainCondition::Mirror { .. } => {
+                return Some("a symmetry plane other than x or y = const with the fluid above it");
+            }
+        }
+    }
+    if periodic_y && mirror_y {
+        Some("a symmetry plane across the periodic axis")
     } else if !setup.body.reference.is_empty() || setup.particles.count(Kind::Body) > 0 {
         Some("a body")
     } else if setup.particles.count(Kind::Fluid) == 0 {
@@ -49,10 +69,110 @@ pub fn unsupported(setup: &Setup) -> Option<&'static str> {
     }
 }
 
+/// The resident neighbour grid: cubic cells of side 2h/R from the domain's lower
+/// corner, except that a symmetry plane is the grid's lower face along its axis and a
+/// periodic y is cut into a whole number of cells (at least one; the y stencil reaches
+/// as many cells as the support needs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ResidentGrid {
+    /// Lower corner of cell (0, 0, 0).
+    pub origin: [f64; 3],
+    /// Cell side along x, y, z.
+    pub cell: [f64; 3],
+    /// Cells along x, y, z.
+    pub dims: [usize; 3],
+    /// Stencil half-width along y in cells.
+    pub radius_y: usize,
+    /// Periodic along y over the grid's n_y cells.
+    pub periodic_y: bool,
+    /// Bit 0: a symmetry plane at x = origin, bit 1 at y = origin.
+    pub mirror: u32,
+    /// The domain's upper corner from the origin (fluid beyond it has escaped).
+    pub extent: [f64; 3],
+}
+
+impl ResidentGrid {
+    /// The grid over `domain` for the conditions, with cells of `support / radius`.
+    pub fn new(
+        domain: Bounds,
+        conditions: &[DomainCondition],
+        support: f64,
+        radius: usize,
+    ) -> Result<Self, SphError> {
+        let side = support / radius as f64;
+        let mut g = Self {
+            origin: domain.lo,
+            cell: [side; 3],
+            dims: [1; 3],
+            radius_y: radius,
+            periodic_y: false,
+            mirror: 0,
+            extent: [0.0; 3],
+        };
+        let mut period = None;
+        for c in conditions {
+            match *c {
+                DomainCondition::Periodic { min, max, .. } => {
+                    g.origin[1] = min;
+                    period = Some(max - min);
+                }
+                DomainCondition::Mirror { axis, position, .. } => {
+                    g.origin[axis.index()] = position;
+                    g.mirror |= 1 << axis.index();
+                }
+            }
+        }
+        for a in 0..3 {
+            g.extent[a] = domain.hi[a] - g.origin[a];
+            g.dims[a] = (g.extent[a].max(0.0) / side).floor() as usize + 1;
+        }
+        if let Some(l) = period {
+            let ny = ((l / side).floor() as usize).max(1);
+            g.dims[1] = ny;
+            g.cell[1] = l / ny as f64;
+            g.radius_y = (support / g.cell[1] - 1e-9).ceil() as usize;
+            g.periodic_y = true;
+            g.extent[1] = l;
+        }
+        if g.dims.iter().product::<usize>() > 400_000_000 {
+            return Err(SphError::invalid(
+                "domain",
+                format!("the GPU grid would have {:?} cells", g.dims),
+            ));
+        }
+        Ok(g)
+    }
+
+    /// Keys (two per cell: fluid and boundary).
+    pub fn keys(&self) -> usize {
+        self.dims.iter().product::<usize>() * 2
+    }
+
+    /// The cell of a point (clamped to the grid; wrapped along a periodic y).
+    pub fn cell_of(&self, p: [f64; 3]) -> [u32; 3] {
+        let mut c = [0u32; 3];
+        for a in 0..3 {
+            let k = ((p[a] - self.origin[a]) / self.cell[a]).floor();
+            c[a] = if a == 1 && self.periodic_y {
+                (k as i64).rem_euclid(self.dims[1] as i64) as u32
+            } else {
+                (k.max(0.0) as usize).min(self.dims[a] - 1) as u32
+            };
+        }
+        c
+    }
+
+    /// Lower corner of a cell, along a periodic y of the period's image the point
+    /// lies in.
+    pub fn corner(&self, c: [u32; 3]) -> [f64; 3] {
+        [0, 1, 2].map(|a| self.origin[a] + c[a] as f64 * self.cell[a])
+    }
+}
+
 /// A run's state on the GPU and the stages that step it.
 pub struct GpuResident {
     pairs: GpuPairs,
-    grid: Grid,
+    grid: ResidentGrid,
     n: usize,
     rho0: f64,
     template: Particles,
@@ -85,6 +205,7 @@ pub struct Batch {
 impl GpuResident {
     /// Uploads `parts` and builds the stages for a case `unsupported` accepts, with the
     /// grid covering `domain` (particles leaving it stop the run).
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         pairs: GpuPairs,
         parts: &Particles,
@@ -92,6 +213,8 @@ impl GpuResident {
         constants: &Constants,
         k: &PairConstants,
         domain: Bounds,
+        conditions: &[DomainCondition],
+        damping: &[DampingZone],
         dt_floor: f64,
     ) -> Result<Self, SphError> {
         let ctx = &pairs.ctx;
@@ -105,17 +228,18 @@ impl GpuResident {
             ));
         }
         let n = parts.len();
-        let grid = Grid::covering(
-            domain.lo,
-            domain.hi,
+        let grid = ResidentGrid::new(
+            domain,
+            conditions,
             constants.kernel.support(),
             scheme.cells_per_support,
         )?;
         pairs.check_limits(n, grid.keys())?;
         let d = &ctx.device;
         let states = [StateBuffers::new(d, n), StateBuffers::new(d, n)];
-        let cell = grid.cell as f32;
-        let sorter = Sorter::new(ctx, n, grid.dims, cell, &states)?;
+        let cell = grid.cell[0] as f32;
+        let cell_y = grid.cell[1] as f32;
+        let sorter = Sorter::new(ctx, n, grid.dims, [cell, cell_y], grid.periodic_y, &states)?;
         let acc = storage_buffer(d, "acc", n as u64 * 16);
         let nu = storage_buffer(d, "nu", n as u64 * 4);
         let props = storage_buffer(d, "props", n as u64 * 16);
@@ -124,7 +248,13 @@ impl GpuResident {
         let g = workgroups(n, WORKGROUP, max);
         let eos = &constants.eos;
         let rho0 = eos.rho0;
-        let pair_params = Params::new(k, grid.dims, n, n, g.2, rho0 as f32);
+        let pair_params = Params {
+            radius_y: grid.radius_y as i32,
+            cell_y,
+            periodic_y: grid.periodic_y as u32,
+            mirror: grid.mirror,
+            ..Params::new(k, grid.dims, n, n, g.2, rho0 as f32)
+        };
         let pair_uniform = uniform_buffer(d, &ctx.queue, "pair params", &pair_params);
         let pair_bind = [0, 1].map(|s| {
             let st = &states[s];
@@ -145,7 +275,7 @@ impl GpuResident {
                 ],
             )
         });
-        let ext = [0, 1, 2].map(|a| (domain.hi[a] - domain.lo[a]) as f32);
+        let ext = grid.extent.map(|x| x as f32);
         let [lo, hi] = scheme.density_band;
         let params = StepParams {
             n: n as u32,
@@ -169,8 +299,23 @@ impl GpuResident {
             ext_x: ext[0],
             ext_y: ext[1],
             ext_z: ext[2],
+            cell_y,
+            periodic_y: grid.periodic_y as u32,
+            mirror: grid.mirror,
             ..Default::default()
         };
+        let zones: Vec<[f32; 4]> = damping
+            .iter()
+            .map(|z| {
+                let a = z.axis.index();
+                [
+                    a as f32,
+                    (z.start - grid.origin[a]) as f32,
+                    (z.end - grid.origin[a]) as f32,
+                    z.strength as f32,
+                ]
+            })
+            .collect();
         let integrator = Integrator::new(
             ctx,
             params,
@@ -181,6 +326,7 @@ impl GpuResident {
                 props: &props,
             },
             BATCH,
+            &zones,
         )?;
         let report = storage_buffer(d, "report", 32 + BATCH as u64 * 4);
         let mut me = Self {
@@ -306,6 +452,7 @@ impl GpuResident {
                 timestamp_writes: None,
             });
             self.integrator.encode_correct(&mut pass, end);
+            self.integrator.encode_finish(&mut pass, end);
         }
         let i = &self.integrator;
         enc.copy_buffer_to_buffer(&i.clock, 0, &self.report, 0, 16);

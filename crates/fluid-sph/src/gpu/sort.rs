@@ -27,6 +27,8 @@ pub(crate) struct SortParams {
     row_width: u32,
     cell: f32,
     key_row_width: u32,
+    cell_y: f32,
+    periodic_y: u32,
 }
 
 /// The uniform block `ScanParams` of one prefix-sum level.
@@ -113,13 +115,15 @@ impl Sorter {
     /// Bytes per particle of the scratch arrays (key, rank, order).
     pub const BYTES_PER_PARTICLE: usize = 12;
 
-    /// The sort of `n` particles over a grid of `dims` cells of side `cell` (2 keys per
-    /// cell), between the two state sets.
+    /// The sort of `n` particles over a grid of `dims` cells of side `cell` (`cell_y`
+    /// along y, which wraps if `periodic_y`; 2 keys per cell), between the two state
+    /// sets.
     pub fn new(
         ctx: &GpuContext,
         n: usize,
         dims: [usize; 3],
-        cell: f32,
+        [cell, cell_y]: [f32; 2],
+        periodic_y: bool,
         states: &[StateBuffers; 2],
     ) -> Result<Self, SphError> {
         let d = &ctx.device;
@@ -159,6 +163,8 @@ impl Sorter {
             row_width: particle_groups.2,
             cell,
             key_row_width: key_groups.2,
+            cell_y,
+            periodic_y: periodic_y as u32,
         };
         let uniform = uniform_buffer(d, &ctx.queue, "sort params", &params);
         let key = storage_buffer(d, "key", n as u64 * 4);
@@ -333,7 +339,7 @@ mod tests {
     fn wgsl_blocks_match_the_rust_structs() {
         let sort = crate::block_fields![SortParams;
             n: Uint, keys: Uint, nx: Uint, ny: Uint, nz: Uint, row_width: Uint, cell: Float,
-            key_row_width: Uint,
+            key_row_width: Uint, cell_y: Float, periodic_y: Uint,
         ];
         super::super::check_block(SHADER, "SortParams", size_of::<SortParams>(), &sort);
         let scan = crate::block_fields![ScanParams;

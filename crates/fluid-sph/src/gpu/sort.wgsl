@@ -22,6 +22,10 @@ struct SortParams {
     cell: f32,
     // invocations per dispatch row over keys (sort_cells)
     key_row_width: u32,
+    // the y cell side (the period over n_y where periodic)
+    cell_y: f32,
+    // 1: periodic in y, the cell index wraps
+    periodic_y: u32,
 }
 
 // one level of the prefix sum
@@ -58,11 +62,19 @@ fn bin(@builtin(global_invocation_id) gid: vec3<u32>) {
     let c = bin_cell[i];
     var p = bin_pos[i];
     var p0 = bin_pos0[i];
-    let moved = vec3<i32>(floor(p.xyz / S.cell));
+    let side = vec3<f32>(S.cell, S.cell_y, S.cell);
+    let moved = vec3<i32>(floor(p.xyz / side));
     let top = vec3<i32>(i32(S.nx) - 1, i32(S.ny) - 1, i32(S.nz) - 1);
     // a particle leaving the grid keeps its last cell (the domain check stops the run)
-    let nc = clamp(c.xyz + moved, vec3<i32>(0), top);
-    let shift = vec3<f32>(nc - c.xyz) * S.cell;
+    var nc = clamp(c.xyz + moved, vec3<i32>(0), top);
+    var dc = nc - c.xyz;
+    if S.periodic_y == 1u {
+        // across the period: the offset moves by the cells crossed, the index wraps
+        let ny = i32(S.ny);
+        nc.y = (((c.y + moved.y) % ny) + ny) % ny;
+        dc.y = moved.y;
+    }
+    let shift = vec3<f32>(dc) * side;
     p = vec4<f32>(p.xyz - shift, f32(nc.x));
     p0 = vec4<f32>(p0.xyz - shift, p0.w);
     bin_cell[i] = vec4<i32>(nc, c.w);
