@@ -18,9 +18,9 @@ export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
     [ -f "$p" ] && bench="$p" && break
   done
   if [ -n "$bench" ]; then
-    ./target/release/hydroelastic bench dam-break --particles "$bench" --backend cpu,gpu
+    ./target/release/hydroelastic bench dam-break --particles "$bench" --backend cpu,gpu,gpu-pairs
   else
     echo "no shared/bench particle file here: skipping the 171k dam break"
   fi
-  ./target/release/hydroelastic bench large --particles 4000000 --steps 10 --backend cpu,gpu
+  ./target/release/hydroelastic bench large --particles 4000000 --steps 10 --backend cpu,gpu,gpu-pairs
 } 2>&1 | tee "$out/gpu-bench.txt"

@@ -277,7 +277,8 @@ enum BenchCase {
         /// Worker threads [all cores].
         #[arg(long)]
         threads: Option<usize>,
-        /// Backends to time, e.g. cpu,gpu [cpu, and gpu when an adapter exists].
+        /// Backends to time, e.g. cpu,gpu; gpu-pairs is the GPU evaluating only the pair
+        /// terms (the host integrating) [cpu, and gpu when an adapter exists].
         #[arg(long, value_delimiter = ',')]
         backend: Vec<String>,
     },
@@ -292,7 +293,8 @@ enum BenchCase {
         /// Worker threads [all cores].
         #[arg(long)]
         threads: Option<usize>,
-        /// Backends to time, e.g. cpu,gpu [cpu, and gpu when an adapter exists].
+        /// Backends to time, e.g. cpu,gpu; gpu-pairs is the GPU evaluating only the pair
+        /// terms (the host integrating) [cpu, and gpu when an adapter exists].
         #[arg(long, value_delimiter = ',')]
         backend: Vec<String>,
     },

@@ -235,3 +235,67 @@ fn the_barge_s_wet_2vb_frequency_matches_its_forced_run() {
         "energy change {de} against work {work}"
     );
 }
+
+/// A two-way coupled run on the GPU (the whole step there, the modal equations on the
+/// host fed with the generalised forces the GPU projects) follows the CPU run: the
+/// box section of `cases/heave-decay.toml`, coarsened to dx = 0.25 m and released after
+/// 0.3 s, over 1 s. With `HYDROELASTIC_REQUIRE_GPU` set (CI) a missing adapter is a
+/// failure; without it the test says it was skipped.
+#[test]
+fn a_coupled_heave_decay_on_the_gpu_follows_the_cpu_run() {
+    if let Err(e) = fluid_sph::gpu::GpuContext::new() {
+        if std::env::var_os("HYDROELASTIC_REQUIRE_GPU").is_some() {
+            panic!("HYDROELASTIC_REQUIRE_GPU is set but there is no adapter: {e}");
+        }
+        eprintln!("skipped: no GPU adapter ({e})");
+        return;
+    }
+    let dir = temp_dir("gpu-decay");
+    let base = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/heave-decay.toml");
+    let text = std::fs::read_to_string(base)
+        .unwrap()
+        .replace("dx = 0.1\n", "dx = 0.25\n")
+        .replace("duration = 22.0\n", "duration = 1.0\n")
+        .replace("release_time = 10.0\n", "release_time = 0.3\n");
+    assert!(text.contains("dx = 0.25") && text.contains("release_time = 0.3"));
+    let case = dir.join("decay.toml");
+    std::fs::write(&case, text).unwrap();
+    let history = |backend: &str| -> Vec<(f64, f64)> {
+        let out = dir.join(backend);
+        let o = Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+            .args(["couple", "--quiet", "--backend", backend, "--out"])
+            .arg(&out)
+            .arg(&case)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out.join("coupled.csv"))
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+                (v[0], v[1])
+            })
+            .collect()
+    };
+    let cpu = history("cpu");
+    let gpu = history("gpu");
+    assert_eq!(cpu.len(), gpu.len(), "the time steps differ");
+    let qmax = cpu.iter().fold(0.0f64, |m, r| m.max(r.1.abs()));
+    let dq = cpu
+        .iter()
+        .zip(&gpu)
+        .fold(0.0f64, |m, (a, b)| m.max((a.1 - b.1).abs()));
+    let dt = cpu
+        .iter()
+        .zip(&gpu)
+        .fold(0.0f64, |m, (a, b)| m.max((a.0 - b.0).abs()));
+    eprintln!(
+        "{} rows: largest |q| {qmax:.4} m, largest CPU–GPU difference {dq:.2e} m, clocks {dt:.1e} s",
+        cpu.len()
+    );
+    assert!(qmax > 0.02, "the body hardly moved: {qmax}");
+    assert!(dq < 1e-3 * qmax, "{dq} m of {qmax} m");
+    assert!(dt < 1e-4, "{dt} s");
+}

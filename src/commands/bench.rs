@@ -18,18 +18,41 @@ use fluid_sph::{AtRest, DensityDiffusion, LinearBody, SchemeSpec, Setup, Simulat
 /// Particle spacing of the bench case (m).
 const DP: f64 = 0.0085;
 
+/// A backend to time: `whole_step` false is the GPU evaluating only the pair terms
+/// (`fluid.gpu_whole_step = false`), named `gpu-pairs` on the command line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BenchBackend {
+    /// The backend.
+    pub backend: Backend,
+    /// The whole step on the GPU where the case allows it.
+    pub whole_step: bool,
+}
+
 /// The backends a bench runs: the list given, or the CPU and, when an adapter exists,
 /// the GPU.
-pub fn backends(list: &[String]) -> Result<Vec<Backend>> {
+pub fn backends(list: &[String]) -> Result<Vec<BenchBackend>> {
+    let whole = |backend| BenchBackend {
+        backend,
+        whole_step: true,
+    };
     if list.is_empty() {
-        let mut v = vec![Backend::Cpu];
+        let mut v = vec![whole(Backend::Cpu)];
         if fluid_sph::gpu::GpuContext::adapter_present() {
-            v.push(Backend::Gpu);
+            v.push(whole(Backend::Gpu));
         }
         return Ok(v);
     }
     list.iter()
-        .map(|s| s.parse::<Backend>().map_err(anyhow::Error::from))
+        .map(|s| match s.as_str() {
+            "gpu-pairs" => Ok(BenchBackend {
+                backend: Backend::Gpu,
+                whole_step: false,
+            }),
+            other => other
+                .parse::<Backend>()
+                .map(whole)
+                .map_err(|e| anyhow::anyhow!("{e} (or gpu-pairs)")),
+        })
         .collect()
 }
 
@@ -43,12 +66,17 @@ fn reference_scheme(dx: f64) -> SchemeSpec {
 }
 
 /// Times `steps` steps of `setup` on each backend and prints the figures.
-fn time_backends(setup: &Setup, steps: u64, backends: &[Backend]) -> Result<()> {
+fn time_backends(setup: &Setup, steps: u64, backends: &[BenchBackend]) -> Result<()> {
     let n = setup.particles.len();
     let mut rates = Vec::new();
-    for &b in backends {
+    for &BenchBackend {
+        backend: b,
+        whole_step,
+    } in backends
+    {
         let mut s = setup.clone();
         s.scheme.backend = b;
+        s.scheme.gpu_whole_step = whole_step;
         let mut sim = Simulation::new(s).map_err(anyhow::Error::from)?;
         let mut drv = AtRest(0);
         // one untimed step builds the buffers
@@ -120,7 +148,7 @@ fn time_backends(setup: &Setup, steps: u64, backends: &[Backend]) -> Result<()> 
 }
 
 /// The 171k dam break of `shared/bench/`.
-pub fn dam_break(particles: &Path, steps: u64, backends: &[Backend]) -> Result<()> {
+pub fn dam_break(particles: &Path, steps: u64, backends: &[BenchBackend]) -> Result<()> {
     let tables = crate::case::FluidTables {
         particles: Some(crate::case::ParticleFileSpec {
             csv: particles.to_path_buf(),
@@ -150,7 +178,7 @@ pub fn dam_break(particles: &Path, steps: u64, backends: &[Backend]) -> Result<(
 
 /// A 3-D Koshizuka–Oka dam break (tank as wide as the column is long, full width)
 /// refined to about `target` particles.
-pub fn large(target: usize, steps: u64, backends: &[Backend]) -> Result<()> {
+pub fn large(target: usize, steps: u64, backends: &[BenchBackend]) -> Result<()> {
     let layout = Layout::ThreeD {
         width: 0.146,
         half: false,

@@ -1,4 +1,5 @@
-//! A forced-heave radiation run on the GPU backend gives the same generalised force
+//! A forced-heave radiation run on the GPU backend (the whole step resident there:
+//! body placement and force projection included) gives the same generalised force
 //! history as on the CPU (within 1 % of the dynamic force), on the coarse heaving
 //! rectangle of the built-in default case. With `HYDROELASTIC_REQUIRE_GPU` set (CI) a
 //! missing adapter is a failure; without it the test says it was skipped.
@@ -55,6 +56,14 @@ fn forced_heave_forces_agree_between_backends() {
             .setup(&s, &modes, modes::DisplacementModel::Vertical)
             .unwrap();
         let mut sim = Simulation::new(setup).unwrap();
+        if backend == Backend::Gpu {
+            // the periodic slab, damping zones and moving body: all on the GPU
+            assert!(
+                sim.backend_name().contains("whole step"),
+                "{}",
+                sim.backend_name()
+            );
+        }
         let mut drv = run.motion;
         let mut f = Vec::new();
         while sim.time() < run.duration {

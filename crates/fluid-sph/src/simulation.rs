@@ -124,6 +124,10 @@ pub struct Simulation {
     /// it ([`crate::gpu::resident::unsupported`]); `parts` is then the state as of the
     /// last download.
     resident: Option<crate::gpu::resident::GpuResident>,
+    /// On the resident path: the GPU has stepped since `parts` was last brought up to
+    /// date; [`Simulation::particles`] reads the state back once into `gpu_copy`.
+    host_stale: bool,
+    gpu_copy: std::cell::OnceCell<Particles>,
     /// Why a GPU run evaluates only the pair terms there (the case needs what the
     /// resident step lacks).
     pair_stage_only: Option<&'static str>,
@@ -213,6 +217,8 @@ impl Simulation {
             shift: Vec::new(),
             dt_floor,
             resident: None,
+            host_stale: false,
+            gpu_copy: std::cell::OnceCell::new(),
             pair_stage_only: None,
         };
         if sim.cpu.gpu.is_some() {
@@ -229,6 +235,7 @@ impl Simulation {
                         sim.domain,
                         &sim.conditions,
                         &sim.damping,
+                        &sim.body,
                         sim.dt_floor,
                     )?);
                 }
@@ -245,7 +252,7 @@ impl Simulation {
         }
         match &self.cpu.gpu {
             Some(g) => format!(
-                "gpu: {} (pair terms only: the case has {})",
+                "gpu: {} (pair terms only, because of {})",
                 g.adapter(),
                 self.pair_stage_only
                     .unwrap_or("what the resident step lacks")
@@ -263,7 +270,7 @@ impl Simulation {
     /// particles back until the end (only the time steps and flags come back), else one
     /// [`Simulation::step`] after another.
     pub fn advance(&mut self, steps: u64, driver: &mut dyn BodyDriver) -> Result<(), SphError> {
-        if self.resident.is_none() {
+        if self.resident.as_ref().is_none_or(|r| r.has_body()) {
             for _ in 0..steps {
                 self.step(driver)?;
             }
@@ -278,8 +285,9 @@ impl Simulation {
                 self.step += 1;
             }
             left -= batch.dts.len() as u64;
+            self.gpu_stepped();
             if let Some(s) = batch.flagged_step {
-                self.parts = r.download()?;
+                self.sync_host()?;
                 if batch.time_step_collapsed {
                     return Err(SphError::Unstable(format!(
                         "time step collapsed below {:e} s at step {s}, t = {:.6} s (on the GPU)",
@@ -297,8 +305,41 @@ impl Simulation {
                 break;
             }
         }
-        self.parts = self.resident.as_ref().expect("checked").download()?;
         Ok(())
+    }
+
+    /// One step on the resident GPU path with a body: the driver gets the generalised
+    /// forces from the GPU and gives the kinematics placed there.
+    fn step_resident_body(&mut self, driver: &mut dyn BodyDriver) -> Result<StepInfo, SphError> {
+        let t = self.time;
+        let r = self.resident.as_mut().expect("resident");
+        let s = r.run_body_step(self.step, t, driver)?;
+        self.gpu_stepped();
+        if let Some(flagged) = s.flagged_step {
+            self.sync_host()?;
+            if s.time_step_collapsed {
+                return Err(SphError::Unstable(format!(
+                    "time step collapsed below {:e} s at step {flagged}, t = {t:.6} s (on the GPU)",
+                    self.dt_floor
+                )));
+            }
+            self.time = t + s.dt;
+            self.step += 1;
+            self.check_stability()?;
+            return Err(SphError::Unstable(format!(
+                "at step {flagged}, t = {t:.6} s: a particle failed the GPU's checks (non-finite value, density band or domain)"
+            )));
+        }
+        self.time = t + s.dt;
+        self.step += 1;
+        Ok(StepInfo {
+            step: self.step - 1,
+            time: t,
+            dt: s.dt,
+            body_forces: s.forces,
+            body_force_total: s.total,
+            body_kinematics: s.kinematics,
+        })
     }
 
     /// Time spent in the GPU pair stage so far, when it is in use.
@@ -310,16 +351,50 @@ impl Simulation {
     /// point, free-surface elevation).
     pub fn snapshot(&self) -> crate::probes::FluidSnapshot {
         crate::probes::FluidSnapshot::new(
-            &self.parts,
+            self.particles(),
             &self.conditions,
             &self.constants.eos,
             self.constants.kernel.support(),
         )
     }
 
-    /// The particles now.
+    /// The particles now (on the resident GPU path read back on the first call after
+    /// the GPU has stepped; a failed read-back leaves the last copy, with a warning).
     pub fn particles(&self) -> &Particles {
-        &self.parts
+        if !self.host_stale {
+            return &self.parts;
+        }
+        self.gpu_copy
+            .get_or_init(|| match self.resident.as_ref().map(|r| r.download()) {
+                Some(Ok(p)) => p,
+                Some(Err(e)) => {
+                    eprintln!("warning: reading the particles back from the GPU: {e}");
+                    self.parts.clone()
+                }
+                None => self.parts.clone(),
+            })
+    }
+
+    /// Brings the host copy of the particles up to date (resident GPU path).
+    fn sync_host(&mut self) -> Result<(), SphError> {
+        if self.host_stale {
+            self.parts = match self.gpu_copy.take() {
+                Some(p) => p,
+                None => self
+                    .resident
+                    .as_ref()
+                    .expect("stale only when resident")
+                    .download()?,
+            };
+            self.host_stale = false;
+        }
+        Ok(())
+    }
+
+    /// Marks the host copy out of date after GPU steps.
+    fn gpu_stepped(&mut self) {
+        self.host_stale = true;
+        self.gpu_copy = std::cell::OnceCell::new();
     }
 
     /// Simulated time.
@@ -362,6 +437,8 @@ impl Simulation {
         if let Some(r) = self.resident.as_mut() {
             r.upload(&parts)?;
         }
+        self.host_stale = false;
+        self.gpu_copy = std::cell::OnceCell::new();
         self.parts = parts;
         self.time = time;
         self.step = step;
@@ -493,6 +570,9 @@ impl Simulation {
 
     /// One symplectic step (see the module documentation).
     pub fn step(&mut self, driver: &mut dyn BodyDriver) -> Result<StepInfo, SphError> {
+        if self.resident.as_ref().is_some_and(|r| r.has_body()) {
+            return self.step_resident_body(driver);
+        }
         let t = self.time;
         let kin0 = driver.start(t);
         if self.resident.is_some() {
@@ -723,7 +803,7 @@ impl Simulation {
 
     /// Pressure of every particle from its density.
     pub fn pressures(&self) -> Vec<f64> {
-        self.parts
+        self.particles()
             .rho
             .iter()
             .map(|&r| self.constants.eos.pressure(r))
@@ -758,12 +838,16 @@ impl Simulation {
     /// Mean neighbours and candidates per fluid particle at the last evaluation.
     pub fn neighbour_statistics(&self) -> (f64, f64) {
         self.cpu
-            .neighbour_statistics(&self.parts, self.constants.kernel.support())
+            .neighbour_statistics(self.particles(), self.constants.kernel.support())
     }
 
     /// Kinetic, potential and elastic energy of the fluid particles now.
     pub fn fluid_energy(&self) -> FluidEnergy {
-        let (p, eos, g) = (&self.parts, &self.constants.eos, self.gravity_at(self.time));
+        let (p, eos, g) = (
+            self.particles(),
+            &self.constants.eos,
+            self.gravity_at(self.time),
+        );
         (0..p.len())
             .into_par_iter()
             .filter(|&i| p.kind[i] == Kind::Fluid)
@@ -786,6 +870,7 @@ impl Simulation {
     /// (see [`crate::energy`]): three extra right-hand-side evaluations, the state is
     /// not changed.
     pub fn dissipation(&mut self) -> Result<Dissipation, SphError> {
+        self.sync_host()?;
         let k = self.pair_constants(self.gravity_at(self.time));
         let no_diffusion = PairConstants {
             diffusion: 0.0,
@@ -861,8 +946,10 @@ impl Simulation {
     }
 
     /// Evaluates the right-hand side of the current state without stepping and returns
-    /// the pair-term accelerations (without gravity) and density rates in master order.
+    /// the pair-term accelerations (without gravity) and density rates in master order
+    /// (of [`Simulation::particles`]; on the host, also on the resident GPU path).
     pub fn evaluate_rates(&mut self) -> Result<(Vec<[f32; 3]>, Vec<f32>), SphError> {
+        self.sync_host()?;
         let g = self.gravity_at(self.time);
         self.evaluate(g)?;
         Ok((self.rhs.acc.clone(), self.rhs.drho.clone()))

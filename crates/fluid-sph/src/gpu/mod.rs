@@ -2,10 +2,12 @@
 //!
 //! * resident ([`resident`]): the whole step on the GPU — binning and counting sort
 //!   ([`sort`]), the pair terms ([`pairs`]), the time-step reduction and the symplectic
-//!   update with the stability checks ([`integrate`]) — for cases of fluid and fixed
-//!   walls (plain DBC, no periodic or mirror conditions, damping zones, body, gravity
-//!   ramp, particle shifting or Antuono diffusion). Particles stay on the GPU; a batch
-//!   of steps reads back only the time steps and the flags.
+//!   update with damping zones, periodic y, symmetry planes and the stability checks
+//!   ([`integrate`]), the body's placement and force projection ([`body`]) — for
+//!   plain DBC without gravity ramp, particle shifting or Antuono diffusion
+//!   ([`resident::unsupported`]). Particles stay on the GPU: a batch of steps without
+//!   a body reads back only the time steps and the flags; with a body, each evaluation
+//!   reads back the generalised forces the driver needs.
 //! * pair stage: for every other case the host builds the sorted view (cells, ghosts)
 //!   and integrates, exactly as for the CPU backend, and the GPU evaluates the same
 //!   pair sums over the same view. The pass is labelled and, where the adapter has
@@ -13,6 +15,7 @@
 //!
 //! Tests prove both agree with the CPU backend.
 
+pub mod body;
 pub mod integrate;
 pub mod pairs;
 pub mod resident;

@@ -7,11 +7,13 @@
 //! submission; only the time steps and the flags come back. The host copy is brought
 //! up to date by [`GpuResident::download`].
 
+use super::body::{BodyStage, StepArrays};
 use super::integrate::{Clock, Integrator, NONE, PairArrays, StepParams};
 use super::pairs::{GpuPairs, Params, WORKGROUP};
 use super::sort::{Sorter, StateBuffers};
 use super::{bind, read_back, storage_buffer, uniform_buffer, workgroups};
 use crate::SphError;
+use crate::body::{BodyDriver, Kinematics, LinearBody};
 use crate::cpu::pairs::PairConstants;
 use crate::damping::DampingZone;
 use crate::ghosts::{Axis, DomainCondition};
@@ -52,8 +54,8 @@ pub fn unsupported(setup: &Setup) -> Option<&'static str> {
     }
     if periodic_y && mirror_y {
         Some("a symmetry plane across the periodic axis")
-    } else if !setup.body.reference.is_empty() || setup.particles.count(Kind::Body) > 0 {
-        Some("a body")
+    } else if let Some(why) = BodyStage::unsupported(&setup.body) {
+        Some(why)
     } else if setup.particles.count(Kind::Fluid) == 0 {
         Some("no fluid")
     } else if s.boundary != BoundaryModel::Dbc {
@@ -181,8 +183,35 @@ pub struct GpuResident {
     integrator: Integrator,
     pair_bind: [wgpu::BindGroup; 2],
     pair_groups: (u32, u32),
+    body: Option<BodyStage>,
     report: wgpu::Buffer,
     _keep: Vec<wgpu::Buffer>,
+}
+
+/// What a submission reads back: the clock, the flags, the time steps of the batch
+/// and the generalised forces of the last evaluation (with a body).
+struct Report {
+    clock: Clock,
+    flags: [u32; 4],
+    dts: Vec<f32>,
+    generalised: Vec<f32>,
+}
+
+/// What a step with a body did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyStep {
+    /// Its length (0 where the time step collapsed).
+    pub dt: f64,
+    /// Generalised forces at the step's start (predictor evaluation).
+    pub forces: Vec<f64>,
+    /// Total fluid force on the body then.
+    pub total: [f64; 3],
+    /// Body kinematics at the step's start.
+    pub kinematics: Kinematics,
+    /// As for a batch: the step flagged, and whether the time step collapsed.
+    pub flagged_step: Option<u64>,
+    /// Whether the time step collapsed.
+    pub time_step_collapsed: bool,
 }
 
 impl std::fmt::Debug for GpuResident {
@@ -215,6 +244,7 @@ impl GpuResident {
         domain: Bounds,
         conditions: &[DomainCondition],
         damping: &[DampingZone],
+        body: &LinearBody,
         dt_floor: f64,
     ) -> Result<Self, SphError> {
         let ctx = &pairs.ctx;
@@ -328,8 +358,25 @@ impl GpuResident {
             BATCH,
             &zones,
         )?;
-        let report = storage_buffer(d, "report", 32 + BATCH as u64 * 4);
+        let body = if body.reference.is_empty() {
+            None
+        } else {
+            Some(BodyStage::new(
+                ctx,
+                body,
+                parts,
+                &grid,
+                &states,
+                &StepArrays {
+                    acc: &acc,
+                    clock: &integrator.clock,
+                },
+            )?)
+        };
+        let outputs = body.as_ref().map_or(0, |b| b.outputs);
+        let report = storage_buffer(d, "report", 32 + (BATCH + outputs) as u64 * 4);
         let mut me = Self {
+            body,
             grid,
             n,
             rho0,
@@ -380,7 +427,8 @@ impl GpuResident {
             let corner = grid.corner(c);
             let kind = match parts.kind[i] {
                 Kind::Fluid => 0,
-                _ => 1,
+                Kind::Wall => 1,
+                Kind::Body => 2,
             };
             cell.push([c[0] as i32, c[1] as i32, c[2] as i32, kind]);
             pos.push([
@@ -426,7 +474,8 @@ impl GpuResident {
         to
     }
 
-    /// Takes up to `steps` steps (at most one batch) from step number `first`.
+    /// Takes up to `steps` steps (at most one batch) from step number `first`, for a
+    /// state without a body.
     pub fn run_batch(&mut self, first: u64, steps: usize) -> Result<Batch, SphError> {
         let steps = steps.min(BATCH);
         let ctx = &self.pairs.ctx;
@@ -454,21 +503,138 @@ impl GpuResident {
             self.integrator.encode_correct(&mut pass, end);
             self.integrator.encode_finish(&mut pass, end);
         }
-        let i = &self.integrator;
-        enc.copy_buffer_to_buffer(&i.clock, 0, &self.report, 0, 16);
-        enc.copy_buffer_to_buffer(&i.flags, 0, &self.report, 16, 16);
-        enc.copy_buffer_to_buffer(&i.dts, 0, &self.report, 32, steps as u64 * 4);
-        ctx.queue.submit([enc.finish()]);
-        let data = read_back(ctx, &self.report, 32 + steps as u64 * 4)?;
-        let clock: Clock = bytemuck::pod_read_unaligned(&data[..16]);
-        let flags: [u32; 4] = bytemuck::pod_read_unaligned(&data[16..32]);
-        let dts: &[f32] = bytemuck::cast_slice(&data[32..]);
+        let Report {
+            clock, flags, dts, ..
+        } = self.report(enc, steps)?;
         let done = (clock.step as u64).saturating_sub(first) as usize;
         Ok(Batch {
             dts: dts[..done.min(steps)].iter().map(|&x| x as f64).collect(),
             flagged_step: (flags[0] != NONE).then_some(flags[0] as u64),
             time_step_collapsed: flags[2] & 2 != 0,
         })
+    }
+
+    /// Submits `enc` after copying the clock, flags, first time step and (with a body)
+    /// the generalised forces into the report, and reads the report back.
+    fn report(&self, mut enc: wgpu::CommandEncoder, steps: usize) -> Result<Report, SphError> {
+        let ctx = &self.pairs.ctx;
+        let i = &self.integrator;
+        enc.copy_buffer_to_buffer(&i.clock, 0, &self.report, 0, 16);
+        enc.copy_buffer_to_buffer(&i.flags, 0, &self.report, 16, 16);
+        let dts = steps.max(1) as u64 * 4;
+        enc.copy_buffer_to_buffer(&i.dts, 0, &self.report, 32, dts);
+        let mut bytes = 32 + dts;
+        if let Some(b) = &self.body {
+            let g = b.outputs as u64 * 4;
+            enc.copy_buffer_to_buffer(&b.generalised, 0, &self.report, bytes, g);
+            bytes += g;
+        }
+        ctx.queue.submit([enc.finish()]);
+        let data = read_back(ctx, &self.report, bytes)?;
+        let clock: Clock = bytemuck::pod_read_unaligned(&data[..16]);
+        let flags: [u32; 4] = bytemuck::pod_read_unaligned(&data[16..32]);
+        let end = 32 + dts as usize;
+        let floats = |b: &[u8]| -> Vec<f32> {
+            b.chunks_exact(4)
+                .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                .collect()
+        };
+        Ok(Report {
+            clock,
+            flags,
+            dts: floats(&data[32..end]),
+            generalised: floats(&data[end..]),
+        })
+    }
+
+    /// One step with the body moved by `driver` (whose forces come from the GPU):
+    /// three submissions, as the driver needs the forces at t to give the kinematics at
+    /// t + dt/2, and those at t + dt/2 for t + dt. Only the generalised forces, the
+    /// time step and the flags come back.
+    pub fn run_body_step(
+        &mut self,
+        step: u64,
+        t: f64,
+        driver: &mut dyn BodyDriver,
+    ) -> Result<BodyStep, SphError> {
+        let body = self.body.as_ref().expect("a body stage");
+        let ctx = &self.pairs.ctx;
+        let encoder = |label| {
+            ctx.device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) })
+        };
+        let pass = |enc: &mut wgpu::CommandEncoder, label| -> wgpu::ComputePass<'static> {
+            enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some(label),
+                timestamp_writes: None,
+            })
+            .forget_lifetime()
+        };
+        self.integrator.start_batch(&ctx.queue, step as u32);
+        // predictor: body at t, evaluation, forces, time step, half kick and drift
+        let kinematics = driver.start(t);
+        body.set_kinematics(&ctx.queue, &kinematics)?;
+        let mut enc = encoder("body step: predictor");
+        body.encode_place(&mut pass(&mut enc, "place body"), 0);
+        let half = self.encode_evaluation(&mut enc, 0);
+        {
+            let mut p = pass(&mut enc, "body forces and predictor");
+            body.encode_forces(&mut p, half);
+            self.integrator.encode_predict(&mut p, half);
+        }
+        let Report {
+            clock,
+            flags,
+            dts,
+            generalised: g0,
+        } = self.report(enc, 1)?;
+        let split = |g: &[f32]| -> (Vec<f64>, [f64; 3]) {
+            let s = g.len() - 3;
+            (
+                g[..s].iter().map(|&x| x as f64).collect(),
+                [g[s] as f64, g[s + 1] as f64, g[s + 2] as f64],
+            )
+        };
+        let (forces, total) = split(&g0);
+        let collapsed = clock.frozen != 0;
+        let dt = dts[0] as f64;
+        let outcome = |flags: [u32; 4], dt| BodyStep {
+            dt,
+            forces: forces.clone(),
+            total,
+            kinematics: kinematics.clone(),
+            flagged_step: (flags[0] != NONE).then_some(flags[0] as u64),
+            time_step_collapsed: flags[2] & 2 != 0,
+        };
+        if collapsed {
+            return Ok(outcome(flags, 0.0));
+        }
+        // corrector: body at t + dt/2, evaluation, forces, full kick and drift
+        let body = self.body.as_ref().expect("a body stage");
+        body.set_kinematics(&ctx.queue, &driver.half_step(t, dt, &forces))?;
+        let mut enc = encoder("body step: corrector");
+        body.encode_place(&mut pass(&mut enc, "place body"), half);
+        let end = self.encode_evaluation(&mut enc, half);
+        {
+            let mut p = pass(&mut enc, "body forces and corrector");
+            body.encode_forces(&mut p, end);
+            self.integrator.encode_correct(&mut p, end);
+        }
+        let (forces_half, _) = split(&self.report(enc, 1)?.generalised);
+        // the body at t + dt, then damping, mirrors, checks
+        body.set_kinematics(&ctx.queue, &driver.full_step(t, dt, &forces_half))?;
+        let mut enc = encoder("body step: end");
+        {
+            let mut p = pass(&mut enc, "place body and finish");
+            body.encode_place(&mut p, end);
+            self.integrator.encode_finish(&mut p, end);
+        }
+        Ok(outcome(self.report(enc, 1)?.flags, dt))
+    }
+
+    /// Whether the state has a body.
+    pub fn has_body(&self) -> bool {
+        self.body.is_some()
     }
 
     /// The particles as they are on the GPU, in its order (identities, kinds and
