@@ -118,6 +118,21 @@ fn time_backends(setup: &Setup, steps: u64, backends: &[BenchBackend]) -> Result
                 fluid_sph::gpu::pairs::GpuPairs::BYTES_PER_ENTRY
             );
         }
+        if let Some(t) = sim.resident_timings()
+            && t.steps > 0
+        {
+            let per = 1e3 / t.steps as f64;
+            let sum = t.sort + t.pairs + t.integrate + t.body;
+            println!(
+                "  GPU time per step by stage (timestamps): sort {:.3} ms, pair terms {:.3} ms, integration {:.3} ms, body {:.3} ms; together {:.3} ms of {:.3} ms wall",
+                t.sort * per,
+                t.pairs * per,
+                t.integrate * per,
+                t.body * per,
+                sum * per,
+                1e3 * wall / timed as f64
+            );
+        }
         if let Some(t) = sim.gpu_timings()
             && t.evaluations > 0
         {

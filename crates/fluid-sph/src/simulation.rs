@@ -261,6 +261,12 @@ impl Simulation {
         }
     }
 
+    /// GPU time by stage of the resident step, when it runs on an adapter that records
+    /// timestamps.
+    pub fn resident_timings(&self) -> Option<crate::gpu::resident::ResidentTimings> {
+        self.resident.as_ref().and_then(|r| r.timings())
+    }
+
     /// GPU bytes per particle of the resident step, when it runs.
     pub fn resident_gpu_bytes_per_particle(&self) -> Option<f64> {
         self.resident.as_ref().map(|r| r.bytes_per_particle())

@@ -311,6 +311,13 @@ fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
     };
     let full = wide(false);
     let gpu = whole_step_agrees(&full, 120, "3-D dam break");
+    // where the adapter records timestamps (lavapipe does), every stage was timed
+    if let Some(t) = gpu.resident_timings() {
+        eprintln!("GPU stage times over 120 steps: {t:?}");
+        assert_eq!(t.steps, 120);
+        assert!(t.sort > 0.0 && t.pairs > 0.0 && t.integrate > 0.0, "{t:?}");
+        assert_eq!(t.body, 0.0, "no body");
+    }
     let mut again = with_backend(&full, Backend::Gpu);
     again.advance(120, &mut AtRest(0)).unwrap();
     assert_eq!(
@@ -390,4 +397,51 @@ fn the_gpu_step_stops_on_a_particle_leaving_the_domain() {
             "{err}"
         );
     }
+}
+
+/// Precision of the resident state on the paper's domain size: the dam-break slab run
+/// 490 m from the origin (a wall particle left at the origin makes the grid span the
+/// whole 500 m) follows, on the GPU, the CPU run of the same slab at the origin: the
+/// positions are kept as f32 offsets from their cells, so the distance from the
+/// origin costs nothing.
+#[test]
+fn the_whole_step_keeps_its_accuracy_500_m_from_the_origin() {
+    if !adapter_present() {
+        return;
+    }
+    let db = DamBreak::koshizuka_oka(20, Layout::Slab { layers: 1 });
+    let near = db.setup(db.scheme());
+    let mut far = near.clone();
+    for p in far.particles.pos.iter_mut() {
+        p[0] += 490.0;
+    }
+    far.particles
+        .push([0.0, 0.0, 0.0], 1000.0, 1.0, fluid_sph::Kind::Wall);
+    let mut cpu = with_backend(&near, Backend::Cpu);
+    let mut gpu = with_backend(&far, Backend::Gpu);
+    assert!(gpu.backend_name().contains("whole step"));
+    // (a grid of 2 million keys: slow on lavapipe)
+    let steps = 60;
+    cpu.advance(steps, &mut AtRest(0)).unwrap();
+    gpu.advance(steps, &mut AtRest(0)).unwrap();
+    let (pc, pg) = (cpu.particles(), gpu.particles());
+    let mut at = vec![usize::MAX; pg.len()];
+    for (k, &id) in pg.id.iter().enumerate() {
+        at[id as usize] = k;
+    }
+    let mut worst = 0.0f64;
+    for (i, &id) in pc.id.iter().enumerate() {
+        let g = pg.pos[at[id as usize]];
+        let c = pc.pos[i];
+        let d =
+            ((g[0] - 490.0 - c[0]).powi(2) + (g[1] - c[1]).powi(2) + (g[2] - c[2]).powi(2)).sqrt();
+        worst = worst.max(d);
+    }
+    let dx = db.dx;
+    eprintln!(
+        "GPU at 490 m against the CPU at the origin after {steps} steps (t = {:.4} s): largest position difference {:.2e} dx",
+        cpu.time(),
+        worst / dx
+    );
+    assert!(worst < 1e-3 * dx, "{:e} dx", worst / dx);
 }

@@ -24,6 +24,45 @@ use crate::simulation::{Bounds, Setup};
 /// Steps recorded per submission.
 const BATCH: usize = 32;
 
+/// Timestamp queries per submission (two per pass; a batch of 32 steps uses 384).
+const MAX_QUERIES: u32 = 1024;
+
+/// GPU time by stage of the resident step, from timestamps around its passes.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ResidentTimings {
+    /// Steps timed.
+    pub steps: u64,
+    /// Binning and sorting (s).
+    pub sort: f64,
+    /// Particle properties and the pair terms (s).
+    pub pairs: f64,
+    /// Time step, predictor, corrector, damping, mirrors, checks (and, with a body, the
+    /// force projection) (s).
+    pub integrate: f64,
+    /// Placing the body (s).
+    pub body: f64,
+}
+
+/// The stage a pass belongs to.
+#[derive(Debug, Clone, Copy)]
+enum Stage {
+    Sort,
+    Pairs,
+    Integrate,
+    Body,
+}
+
+/// The query set behind [`ResidentTimings`].
+struct StageClock {
+    queries: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    /// Nanoseconds per tick.
+    period: f64,
+    /// Queries used in the submission being recorded, and their passes' stages.
+    used: std::cell::Cell<u32>,
+    stages: std::cell::RefCell<Vec<Stage>>,
+}
+
 /// Storage buffers the largest kernels bind (the pair kernel and the corrector: eight,
 /// WebGPU's default limit).
 const STORAGE_BUFFERS_NEEDED: u32 = 8;
@@ -185,6 +224,8 @@ pub struct GpuResident {
     pair_groups: (u32, u32),
     body: Option<BodyStage>,
     report: wgpu::Buffer,
+    stage_clock: Option<StageClock>,
+    timings: std::cell::Cell<ResidentTimings>,
     _keep: Vec<wgpu::Buffer>,
 }
 
@@ -374,8 +415,30 @@ impl GpuResident {
             )?)
         };
         let outputs = body.as_ref().map_or(0, |b| b.outputs);
-        let report = storage_buffer(d, "report", 32 + (BATCH + outputs) as u64 * 4);
+        let stage_clock = ctx.timestamps.then(|| StageClock {
+            queries: d.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("resident pass timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count: MAX_QUERIES,
+            }),
+            resolve: d.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("resident timestamps"),
+                size: MAX_QUERIES as u64 * 8,
+                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            }),
+            period: ctx.queue.get_timestamp_period() as f64,
+            used: std::cell::Cell::new(0),
+            stages: std::cell::RefCell::new(Vec::new()),
+        });
+        let report = storage_buffer(
+            d,
+            "report",
+            32 + (BATCH + outputs) as u64 * 4 + MAX_QUERIES as u64 * 8,
+        );
         let mut me = Self {
+            stage_clock,
+            timings: std::cell::Cell::new(ResidentTimings::default()),
             body,
             grid,
             n,
@@ -459,14 +522,52 @@ impl GpuResident {
         Ok(())
     }
 
+    /// GPU time by stage so far (where the adapter records timestamps).
+    pub fn timings(&self) -> Option<ResidentTimings> {
+        self.stage_clock.as_ref().map(|_| self.timings.get())
+    }
+
+    /// Counts `steps` timed steps.
+    fn count_steps(&self, steps: usize) {
+        let mut t = self.timings.get();
+        t.steps += steps as u64;
+        self.timings.set(t);
+    }
+
+    /// Timestamp writes around the next pass, counted to `stage`, while queries last.
+    fn stamps(&self, stage: Stage) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
+        let c = self.stage_clock.as_ref()?;
+        let k = c.used.get();
+        if k + 2 > MAX_QUERIES {
+            return None;
+        }
+        c.used.set(k + 2);
+        c.stages.borrow_mut().push(stage);
+        Some(wgpu::ComputePassTimestampWrites {
+            query_set: &c.queries,
+            beginning_of_pass_write_index: Some(k),
+            end_of_pass_write_index: Some(k + 1),
+        })
+    }
+
+    /// A labelled pass of `stage`.
+    fn begin<'e>(
+        &self,
+        enc: &'e mut wgpu::CommandEncoder,
+        label: &str,
+        stage: Stage,
+    ) -> wgpu::ComputePass<'e> {
+        enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some(label),
+            timestamp_writes: self.stamps(stage),
+        })
+    }
+
     /// Records one evaluation: sort state `from` into 1 − `from`, properties, pairs.
     fn encode_evaluation(&self, enc: &mut wgpu::CommandEncoder, from: usize) -> usize {
-        self.sorter.encode(enc, from);
+        self.sorter.encode(enc, from, self.stamps(Stage::Sort));
         let to = 1 - from;
-        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("pair terms"),
-            timestamp_writes: None,
-        });
+        let mut pass = self.begin(enc, "pair terms", Stage::Pairs);
         self.integrator.encode_props(&mut pass, to);
         pass.set_pipeline(&self.pairs.pipeline);
         pass.set_bind_group(0, &self.pair_bind[to], &[]);
@@ -489,23 +590,18 @@ impl GpuResident {
             // the state is in set 0 at the start of a step
             let half = self.encode_evaluation(&mut enc, 0);
             {
-                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("time step and predictor"),
-                    timestamp_writes: None,
-                });
+                let mut pass = self.begin(&mut enc, "time step and predictor", Stage::Integrate);
                 self.integrator.encode_predict(&mut pass, half);
             }
             let end = self.encode_evaluation(&mut enc, half);
-            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("corrector"),
-                timestamp_writes: None,
-            });
+            let mut pass = self.begin(&mut enc, "corrector", Stage::Integrate);
             self.integrator.encode_correct(&mut pass, end);
             self.integrator.encode_finish(&mut pass, end);
         }
         let Report {
             clock, flags, dts, ..
         } = self.report(enc, steps)?;
+        self.count_steps(steps);
         let done = (clock.step as u64).saturating_sub(first) as usize;
         Ok(Batch {
             dts: dts[..done.min(steps)].iter().map(|&x| x as f64).collect(),
@@ -529,11 +625,39 @@ impl GpuResident {
             enc.copy_buffer_to_buffer(&b.generalised, 0, &self.report, bytes, g);
             bytes += g;
         }
+        let stamps_at = bytes;
+        let used = self.stage_clock.as_ref().map_or(0, |c| c.used.get());
+        if let Some(c) = &self.stage_clock
+            && used > 0
+        {
+            enc.resolve_query_set(&c.queries, 0..used, &c.resolve, 0);
+            enc.copy_buffer_to_buffer(&c.resolve, 0, &self.report, bytes, used as u64 * 8);
+            bytes += used as u64 * 8;
+        }
         ctx.queue.submit([enc.finish()]);
         let data = read_back(ctx, &self.report, bytes)?;
+        if let Some(c) = &self.stage_clock {
+            let stages = std::mem::take(&mut *c.stages.borrow_mut());
+            c.used.set(0);
+            let mut timings = self.timings.get();
+            for (k, stage) in stages.iter().enumerate() {
+                let at = stamps_at as usize + 16 * k;
+                let t: [u64; 2] = bytemuck::pod_read_unaligned(&data[at..at + 16]);
+                let s = t[1].saturating_sub(t[0]) as f64 * c.period * 1e-9;
+                let slot = match stage {
+                    Stage::Sort => &mut timings.sort,
+                    Stage::Pairs => &mut timings.pairs,
+                    Stage::Integrate => &mut timings.integrate,
+                    Stage::Body => &mut timings.body,
+                };
+                *slot += s;
+            }
+            self.timings.set(timings);
+        }
         let clock: Clock = bytemuck::pod_read_unaligned(&data[..16]);
         let flags: [u32; 4] = bytemuck::pod_read_unaligned(&data[16..32]);
         let end = 32 + dts as usize;
+        let generalised_end = stamps_at as usize;
         let floats = |b: &[u8]| -> Vec<f32> {
             b.chunks_exact(4)
                 .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
@@ -543,7 +667,7 @@ impl GpuResident {
             clock,
             flags,
             dts: floats(&data[32..end]),
-            generalised: floats(&data[end..]),
+            generalised: floats(&data[end..generalised_end]),
         })
     }
 
@@ -563,22 +687,15 @@ impl GpuResident {
             ctx.device
                 .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) })
         };
-        let pass = |enc: &mut wgpu::CommandEncoder, label| -> wgpu::ComputePass<'static> {
-            enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some(label),
-                timestamp_writes: None,
-            })
-            .forget_lifetime()
-        };
         self.integrator.start_batch(&ctx.queue, step as u32);
         // predictor: body at t, evaluation, forces, time step, half kick and drift
         let kinematics = driver.start(t);
         body.set_kinematics(&ctx.queue, &kinematics)?;
         let mut enc = encoder("body step: predictor");
-        body.encode_place(&mut pass(&mut enc, "place body"), 0);
+        body.encode_place(&mut self.begin(&mut enc, "place body", Stage::Body), 0);
         let half = self.encode_evaluation(&mut enc, 0);
         {
-            let mut p = pass(&mut enc, "body forces and predictor");
+            let mut p = self.begin(&mut enc, "body forces and predictor", Stage::Integrate);
             body.encode_forces(&mut p, half);
             self.integrator.encode_predict(&mut p, half);
         }
@@ -613,10 +730,10 @@ impl GpuResident {
         let body = self.body.as_ref().expect("a body stage");
         body.set_kinematics(&ctx.queue, &driver.half_step(t, dt, &forces))?;
         let mut enc = encoder("body step: corrector");
-        body.encode_place(&mut pass(&mut enc, "place body"), half);
+        body.encode_place(&mut self.begin(&mut enc, "place body", Stage::Body), half);
         let end = self.encode_evaluation(&mut enc, half);
         {
-            let mut p = pass(&mut enc, "body forces and corrector");
+            let mut p = self.begin(&mut enc, "body forces and corrector", Stage::Integrate);
             body.encode_forces(&mut p, end);
             self.integrator.encode_correct(&mut p, end);
         }
@@ -625,11 +742,13 @@ impl GpuResident {
         body.set_kinematics(&ctx.queue, &driver.full_step(t, dt, &forces_half))?;
         let mut enc = encoder("body step: end");
         {
-            let mut p = pass(&mut enc, "place body and finish");
+            let mut p = self.begin(&mut enc, "place body and finish", Stage::Integrate);
             body.encode_place(&mut p, end);
             self.integrator.encode_finish(&mut p, end);
         }
-        Ok(outcome(self.report(enc, 1)?.flags, dt))
+        let flags = self.report(enc, 1)?.flags;
+        self.count_steps(1);
+        Ok(outcome(flags, dt))
     }
 
     /// Whether the state has a body.

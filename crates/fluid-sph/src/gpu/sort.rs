@@ -291,12 +291,18 @@ impl Sorter {
         })
     }
 
-    /// Records the sort of state `from` into state 1 − `from`.
-    pub fn encode(&self, enc: &mut wgpu::CommandEncoder, from: usize) {
+    /// Records the sort of state `from` into state 1 − `from`, in one pass (timed with
+    /// `timestamps` when given).
+    pub fn encode(
+        &self,
+        enc: &mut wgpu::CommandEncoder,
+        from: usize,
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
         enc.clear_buffer(&self.key_start, 0, None);
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("bin and sort"),
-            timestamp_writes: None,
+            timestamp_writes: timestamps,
         });
         let (px, py) = self.particle_groups;
         pass.set_pipeline(&self.bin);
