@@ -290,8 +290,9 @@ fn whole_step_agrees(setup: &Setup, steps: u64, what: &str) -> Simulation {
 
 /// The resident GPU step (binning, sort, pair terms, time step, predictor, corrector,
 /// damping zones, periodic wrap, mirror planes and checks all on the GPU) against the
-/// CPU backend: a 3-D dam break with walls (and a second GPU run repeats it bit for
-/// bit: the sort is deterministic), its half with the y = 0 symmetry plane, the
+/// CPU backend: a 3-D dam break with walls (a second GPU run repeats it bit for bit,
+/// the sort being deterministic, and so does one resumed half-way from the particles
+/// read back), its half with the y = 0 symmetry plane, the
 /// periodic dam-break slab with a damping zone over the column, and a still tank
 /// slab halved by a symmetry plane at x = const.
 #[test]
@@ -324,6 +325,22 @@ fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
         again.particles(),
         gpu.particles(),
         "GPU runs repeat exactly"
+    );
+    // a run resumed from the particles read back half-way (as from a checkpoint)
+    let mut first = with_backend(&full, Backend::Gpu);
+    first.advance(60, &mut AtRest(0)).unwrap();
+    let mut resumed = with_backend(&full, Backend::Gpu);
+    resumed
+        .restore(first.particles().clone(), first.time(), first.steps())
+        .unwrap();
+    resumed.advance(60, &mut AtRest(0)).unwrap();
+    let (dp, _, _) = state_difference(&resumed, &gpu);
+    eprintln!("resumed after 60 steps: {dp:.2e} dx from the uninterrupted GPU run");
+    assert_eq!(resumed.time(), gpu.time());
+    assert_eq!(
+        resumed.particles(),
+        gpu.particles(),
+        "a resumed GPU run equals an uninterrupted one"
     );
     whole_step_agrees(
         &wide(true),

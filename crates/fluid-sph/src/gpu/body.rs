@@ -50,6 +50,8 @@ pub(crate) struct BodyStage {
     gather_bind: [wgpu::BindGroup; 2],
     project_bind: wgpu::BindGroup,
     kin: wgpu::Buffer,
+    /// Body-local index of each GPU identity.
+    body_of: wgpu::Buffer,
     /// F_0 … F_{S−1}, then the total force (x, y, z).
     pub generalised: wgpu::Buffer,
     /// Number of values in `generalised`.
@@ -74,7 +76,7 @@ impl BodyStage {
     }
 
     /// The stage for `body`, whose particles are those of `template` with a body
-    /// index, over the two state sets.
+    /// index, over the two state sets; [`BodyStage::set_body_of`] must follow.
     pub fn new(
         ctx: &GpuContext,
         body: &LinearBody,
@@ -114,9 +116,8 @@ impl BodyStage {
         };
         let uniform = uniform_buffer(d, &ctx.queue, "body params", &params);
         let kin = uniform_buffer(d, &ctx.queue, "body kinematics", &Kin::zeroed());
+        // written by set_body_of with each upload
         let body_of = storage_buffer(d, "body of", n as u64 * 4);
-        ctx.queue
-            .write_buffer(&body_of, 0, bytemuck::cast_slice(&template.body));
         let mut reference = Vec::with_capacity(2 * nb);
         for x in &body.reference {
             let c = grid.cell_of(*x);
@@ -205,8 +206,14 @@ impl BodyStage {
             outputs,
             coordinates: body.coordinates(),
             groups: (groups.0, groups.1),
-            _keep: vec![uniform, body_of, reference, motion, projection, force],
+            body_of,
+            _keep: vec![uniform, reference, motion, projection, force],
         })
+    }
+
+    /// Writes which body particle each GPU identity is: `template` is indexed by it.
+    pub fn set_body_of(&self, queue: &wgpu::Queue, template: &Particles) {
+        queue.write_buffer(&self.body_of, 0, bytemuck::cast_slice(&template.body));
     }
 
     /// Writes the kinematics the next placement uses.

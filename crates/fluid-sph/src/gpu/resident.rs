@@ -509,7 +509,24 @@ impl GpuResident {
             ]);
             pos0.push([0.0, 0.0, 0.0, parts.mass[i] as f32]);
         }
-        let ids: Vec<u32> = (0..self.n as u32).collect();
+        // the GPU's identities: the particles' own where they number them 0 … n − 1
+        // (so a restored state sorts within its cells as the uninterrupted run did),
+        // else the upload order
+        let mut slot = vec![u32::MAX; self.n];
+        let numbered = parts.id.iter().enumerate().all(|(i, &id)| {
+            let free = (id as usize) < self.n && slot[id as usize] == u32::MAX;
+            if free {
+                slot[id as usize] = i as u32;
+            }
+            free
+        });
+        let (ids, template) = if numbered {
+            let mut t = parts.clone();
+            t.permute(&slot);
+            (parts.id.clone(), t)
+        } else {
+            ((0..self.n as u32).collect(), parts.clone())
+        };
         let q = &self.pairs.ctx.queue;
         let s = &self.states[0];
         q.write_buffer(&s.cell, 0, bytemuck::cast_slice(&cell));
@@ -518,7 +535,10 @@ impl GpuResident {
         q.write_buffer(&s.pos0, 0, bytemuck::cast_slice(&pos0));
         q.write_buffer(&s.vel0, 0, bytemuck::cast_slice(&vel));
         q.write_buffer(&s.id, 0, bytemuck::cast_slice(&ids));
-        self.template = parts.clone();
+        if let Some(b) = &self.body {
+            b.set_body_of(q, &template);
+        }
+        self.template = template;
         Ok(())
     }
 
@@ -760,6 +780,16 @@ impl GpuResident {
     /// masses from the uploaded set).
     pub fn download(&self) -> Result<Particles, SphError> {
         let ctx = &self.pairs.ctx;
+        // offsets brought into their cells first, as the next evaluation's binning
+        // would do (it then changes nothing), so that uploading what comes back
+        // restores the state the GPU had
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("bin before read-back"),
+            });
+        self.sorter.encode_bin(&mut enc, 0);
+        ctx.queue.submit([enc.finish()]);
         let s = &self.states[0];
         let n = self.n as u64;
         let cell = read_back(ctx, &s.cell, n * 16)?;

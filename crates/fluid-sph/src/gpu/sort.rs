@@ -291,6 +291,18 @@ impl Sorter {
         })
     }
 
+    /// Records the binning of state `s` alone: offsets moved into the cells the
+    /// particles lie in (the counts it leaves are cleared by the next sort).
+    pub fn encode_bin(&self, enc: &mut wgpu::CommandEncoder, s: usize) {
+        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("bin"),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(&self.bin);
+        pass.set_bind_group(0, &self.bin_bind[s], &[]);
+        pass.dispatch_workgroups(self.particle_groups.0, self.particle_groups.1, 1);
+    }
+
     /// Records the sort of state `from` into state 1 − `from`, in one pass (timed with
     /// `timestamps` when given).
     pub fn encode(
