@@ -284,8 +284,9 @@ impl Simulation {
         }
         let mut left = steps;
         while left > 0 {
+            let g = self.gravity_at(self.time);
             let r = self.resident.as_mut().expect("checked");
-            let batch = r.run_batch(self.step, left as usize)?;
+            let batch = r.run_batch(self.step, self.time, g, left as usize)?;
             for dt in &batch.dts {
                 self.time += dt;
                 self.step += 1;
@@ -318,8 +319,9 @@ impl Simulation {
     /// forces from the GPU and gives the kinematics placed there.
     fn step_resident_body(&mut self, driver: &mut dyn BodyDriver) -> Result<StepInfo, SphError> {
         let t = self.time;
+        let g = self.gravity_at(t);
         let r = self.resident.as_mut().expect("resident");
-        let s = r.run_body_step(self.step, t, driver)?;
+        let s = r.run_body_step(self.step, t, g, driver)?;
         self.gpu_stepped();
         if let Some(flagged) = s.flagged_step {
             self.sync_host()?;

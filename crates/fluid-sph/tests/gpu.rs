@@ -356,10 +356,10 @@ fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
         strength: 20.0,
     });
     whole_step_agrees(&slab, 150, "dam-break slab (periodic y), damping zone");
+    // (gravity ramped in over its first second, as the case does)
     let tank = HydrostaticTank::adami(0.1);
-    let mut scheme = tank.scheme();
-    scheme.gravity_ramp = None;
-    let mut still = tank.setup(scheme);
+    let mut still = tank.setup(tank.scheme());
+    assert!(still.scheme.gravity_ramp.is_some());
     let mid = 0.5 * tank.width;
     let p = still.particles.pos.clone();
     still.particles.retain(|i| p[i][0] > mid);

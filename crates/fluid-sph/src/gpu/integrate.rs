@@ -46,6 +46,7 @@ pub(crate) struct StepParams {
     pub periodic_y: u32,
     pub mirror: u32,
     pub zones: u32,
+    pub ramp: f32,
 }
 
 /// The storage block `Clock` of the shader.
@@ -56,6 +57,10 @@ pub(crate) struct Clock {
     pub step: u32,
     pub in_batch: u32,
     pub frozen: u32,
+    pub t_hi: f32,
+    pub t_lo: f32,
+    pub g0: f32,
+    pub g1: f32,
 }
 
 /// Pipelines, bind groups and the small buffers of the step.
@@ -68,6 +73,9 @@ pub(crate) struct Integrator {
     boundaries: wgpu::ComputePipeline,
     check: wgpu::ComputePipeline,
     advance: wgpu::ComputePipeline,
+    gravity_now: wgpu::ComputePipeline,
+    gravity_half: wgpu::ComputePipeline,
+    gravity_bind: [wgpu::BindGroup; 2],
     props_bind: [wgpu::BindGroup; 2],
     dt_partial_bind: [wgpu::BindGroup; 2],
     dt_final_bind: wgpu::BindGroup,
@@ -95,6 +103,8 @@ pub(crate) struct PairArrays<'a> {
     pub nu: &'a wgpu::Buffer,
     /// (P/ρ², c, m, V).
     pub props: &'a wgpu::Buffer,
+    /// [0].x: gravity over its full value, for the pair kernel's Fourtakas term.
+    pub gravity_ratio: &'a wgpu::Buffer,
 }
 
 impl Integrator {
@@ -124,6 +134,8 @@ impl Integrator {
                 "boundaries",
                 "check",
                 "advance",
+                "gravity_now",
+                "gravity_half",
             ],
         )?;
         let [
@@ -135,7 +147,9 @@ impl Integrator {
             boundaries,
             check,
             advance,
-        ] = <[wgpu::ComputePipeline; 8]>::try_from(p).expect("eight entry points");
+            gravity_now,
+            gravity_half,
+        ] = <[wgpu::ComputePipeline; 10]>::try_from(p).expect("ten entry points");
         let n = params.n as usize;
         let particle_groups = workgroups(n, WORKGROUP, max);
         let reduce_groups = workgroups(n, REDUCE as u32, max);
@@ -166,6 +180,7 @@ impl Integrator {
                 "dt partial",
                 &[
                     (0, &uniform),
+                    (1, &clock),
                     (2, &states[s].cell),
                     (7, pairs.acc),
                     (8, pairs.nu),
@@ -255,7 +270,20 @@ impl Integrator {
                 ],
             )
         });
-        let advance_bind = bind(d, &advance, "advance", &[(1, &clock), (12, &flags)]);
+        let advance_bind = bind(
+            d,
+            &advance,
+            "advance",
+            &[(0, &uniform), (1, &clock), (12, &flags)],
+        );
+        let gravity_bind = [&gravity_now, &gravity_half].map(|p| {
+            bind(
+                d,
+                p,
+                "gravity ratio",
+                &[(0, &uniform), (1, &clock), (15, pairs.gravity_ratio)],
+            )
+        });
         Ok(Self {
             props,
             dt_partial,
@@ -265,6 +293,9 @@ impl Integrator {
             boundaries,
             check,
             advance,
+            gravity_now,
+            gravity_half,
+            gravity_bind,
             props_bind,
             dt_partial_bind,
             dt_final_bind,
@@ -285,16 +316,35 @@ impl Integrator {
     /// Bytes per particle of the step's own arrays (the reduction partials).
     pub const BYTES_PER_PARTICLE: f64 = 8.0 / REDUCE as f64;
 
-    /// Resets the clock for a batch starting at `step` and clears the flags.
-    pub fn start_batch(&self, queue: &wgpu::Queue, step: u32) {
+    /// Resets the clock for a batch starting at `step`, time `t` and gravity `g`, and
+    /// clears the flags.
+    pub fn start_batch(&self, queue: &wgpu::Queue, step: u32, t: f64, g: f64) {
+        let t_hi = t as f32;
         let c = Clock {
             dt: 0.0,
             step,
             in_batch: 0,
             frozen: 0,
+            t_hi,
+            t_lo: (t - t_hi as f64) as f32,
+            g0: g as f32,
+            g1: g as f32,
         };
         queue.write_buffer(&self.clock, 0, bytemuck::bytes_of(&c));
         queue.write_buffer(&self.flags, 0, bytemuck::cast_slice(&[NONE, NONE, 0, 0]));
+    }
+
+    /// Records the gravity ratio for the next evaluation: at the step's start
+    /// (`predictor`) or at its middle.
+    pub fn encode_gravity(&self, pass: &mut wgpu::ComputePass, predictor: bool) {
+        let (p, b) = if predictor {
+            (&self.gravity_now, &self.gravity_bind[0])
+        } else {
+            (&self.gravity_half, &self.gravity_bind[1])
+        };
+        pass.set_pipeline(p);
+        pass.set_bind_group(0, b, &[]);
+        pass.dispatch_workgroups(1, 1, 1);
     }
 
     /// Records the properties of state `s` for the pair kernel.
@@ -352,11 +402,12 @@ mod tests {
             cfl: Float, fixed_dt: Float, dt_visc: Float, gravity: Float, rho0: Float,
             b: Float, c0: Float, gamma: Float, dt_floor: Float, band_lo: Float,
             band_hi: Float, cell: Float, ext_x: Float, ext_y: Float, ext_z: Float,
-            cell_y: Float, periodic_y: Uint, mirror: Uint, zones: Uint,
+            cell_y: Float, periodic_y: Uint, mirror: Uint, zones: Uint, ramp: Float,
         ];
         super::super::check_block(SHADER, "StepParams", size_of::<StepParams>(), &step);
         let clock = crate::block_fields![Clock;
-            dt: Float, step: Uint, in_batch: Uint, frozen: Uint,
+            dt: Float, step: Uint, in_batch: Uint, frozen: Uint, t_hi: Float, t_lo: Float,
+            g0: Float, g1: Float,
         ];
         super::super::check_block(SHADER, "Clock", size_of::<Clock>(), &clock);
     }

@@ -12,7 +12,10 @@
 //   the symmetry planes (the periodic wrap happens in the next binning);
 // - `check`: non-finite values, density outside the band, fluid outside the domain
 //   flag the step and the particle;
-// - `advance`: step count, and the freeze once something was flagged.
+// - `advance`: step count and time, gravity at the new time, and the freeze once
+//   something was flagged;
+// - `gravity_now` / `gravity_half`: the gravity ratio the next evaluation's Fourtakas
+//   term uses (gravity ramped in).
 // Densities are stored as ρ − ρ₀ and positions as offsets from their cell's corner.
 
 struct StepParams {
@@ -44,13 +47,20 @@ struct StepParams {
     // bit 0: a symmetry plane at x = 0, bit 1 at y = 0
     mirror: u32,
     zones: u32,
+    // the gravity ramp's duration, 0 without
+    ramp: f32,
 }
 
+// time as an unevaluated f32 sum t_hi + t_lo (two-sum), gravity at t and t + dt/2
 struct Clock {
     dt: f32,
     step: u32,
     in_batch: u32,
     frozen: u32,
+    t_hi: f32,
+    t_lo: f32,
+    g0: f32,
+    g1: f32,
 }
 
 const NONE: u32 = 0xffffffffu;
@@ -81,6 +91,30 @@ const NONE: u32 = 0xffffffffu;
 @group(0) @binding(13) var<storage, read_write> ids: array<u32>;
 // damping zones (axis, start, end, σ_max), positions from the grid's origin
 @group(0) @binding(14) var<storage, read_write> zones: array<vec4<f32>>;
+// [0].x: gravity over its full value for the next evaluation, read by the pair kernel
+// (the Fourtakas term scales with it)
+@group(0) @binding(15) var<storage, read_write> gravity_ratio: array<vec4<f32>>;
+
+const PI: f32 = 3.14159265358979;
+
+// gravity at time t, ramped in as Simulation::gravity_at does
+fn gravity_at(t: f32) -> f32 {
+    if K.ramp > 0.0 && t < K.ramp {
+        let s = t / K.ramp;
+        return K.gravity * 0.5 * (sin(PI * (s - 0.5)) + 1.0);
+    }
+    return K.gravity;
+}
+
+@compute @workgroup_size(1)
+fn gravity_now() {
+    gravity_ratio[0] = vec4<f32>(clock.g0 / K.gravity, 0.0, 0.0, 0.0);
+}
+
+@compute @workgroup_size(1)
+fn gravity_half() {
+    gravity_ratio[0] = vec4<f32>(clock.g1 / K.gravity, 0.0, 0.0, 0.0);
+}
 
 fn index(gid: vec3<u32>) -> u32 {
     return gid.y * K.row_width + gid.x;
@@ -132,7 +166,7 @@ fn dt_partial(
     var cv = HUGE;
     if i < K.n && cell[i].w == 0 {
         let a = acc[i];
-        let az = a.z - K.gravity;
+        let az = a.z - clock.g0;
         f = sqrt(a.x * a.x + a.y * a.y + az * az);
         cv = K.h / (props[i].y + nu[i]);
     }
@@ -187,6 +221,7 @@ fn dt_final(@builtin(local_invocation_id) lid: vec3<u32>) {
         dt = min(K.cfl * min(dt_f, c), K.dt_visc);
     }
     clock.dt = dt;
+    clock.g1 = gravity_at((clock.t_hi + 0.5 * dt) + clock.t_lo);
     dts[clock.in_batch] = dt;
     // `!(dt >= floor)` also catches NaN
     if !(dt >= K.dt_floor) {
@@ -216,7 +251,7 @@ fn predict(@builtin(global_invocation_id) gid: vec3<u32>) {
         vel[i] = vec4<f32>(v.xyz, d);
         return;
     }
-    let nv = v.xyz + h * vec3<f32>(a.x, a.y, a.z - K.gravity);
+    let nv = v.xyz + h * vec3<f32>(a.x, a.y, a.z - clock.g0);
     pos[i] = vec4<f32>(p.xyz + h * v.xyz, p.w);
     vel[i] = vec4<f32>(nv, d);
 }
@@ -238,7 +273,7 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
         vel[i] = vec4<f32>(vel[i].xyz, d);
         return;
     }
-    let nv = v0.xyz + dt * vec3<f32>(a.x, a.y, a.z - K.gravity);
+    let nv = v0.xyz + dt * vec3<f32>(a.x, a.y, a.z - clock.g1);
     let p = pos[i];
     pos[i] = vec4<f32>(p.xyz + 0.5 * dt * nv, p.w);
     vel[i] = vec4<f32>(nv, d);
@@ -321,6 +356,13 @@ fn advance() {
     }
     clock.step += 1u;
     clock.in_batch += 1u;
+    // t += dt without losing dt's digits to t's size
+    let dt = clock.dt;
+    let sum = clock.t_hi + dt;
+    let back = sum - clock.t_hi;
+    clock.t_lo += (clock.t_hi - (sum - back)) + (dt - back);
+    clock.t_hi = sum;
+    clock.g0 = gravity_at(clock.t_hi + clock.t_lo);
     if atomicLoad(&flags[0]) != NONE {
         clock.frozen = 1u;
     }

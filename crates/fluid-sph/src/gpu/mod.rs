@@ -4,7 +4,7 @@
 //!   ([`sort`]), the pair terms ([`pairs`]), the time-step reduction and the symplectic
 //!   update with damping zones, periodic y, symmetry planes and the stability checks
 //!   ([`integrate`]), the body's placement and force projection ([`body`]) — for
-//!   plain DBC without gravity ramp, particle shifting or Antuono diffusion
+//!   plain DBC without particle shifting or Antuono diffusion
 //!   ([`resident::unsupported`]). Particles stay on the GPU: a batch of steps without
 //!   a body reads back only the time steps and the flags; with a body, each evaluation
 //!   reads back the generalised forces the driver needs.

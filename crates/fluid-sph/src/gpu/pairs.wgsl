@@ -28,7 +28,9 @@ struct Params {
     entries: u32,
     n_real: u32,
     row_width: u32,
-    // 1: Antuono's diffusion with the renormalised density gradients in `grad`
+    // 1: Antuono's diffusion with the renormalised density gradients in `grad`;
+    // 2: `grad[0].x` is the ratio of gravity now to its full value (resident state,
+    // gravity ramped in), which scales the Fourtakas term
     gradient: u32,
     // added to the stored densities: 0 where `velr.w` is ρ (the host's view), ρ₀ where
     // it is ρ − ρ₀ (the resident state of gpu/resident.rs, which keeps density
@@ -57,8 +59,12 @@ struct Params {
 // (ax, ay, az, dρ/dt)
 @group(0) @binding(6) var<storage, read_write> out_acc: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> out_nu: array<f32>;
-// (∂ρ/∂x, ∂ρ/∂y, ∂ρ/∂z, unused), only read when P.gradient == 1
+// (∂ρ/∂x, ∂ρ/∂y, ∂ρ/∂z, unused) when P.gradient == 1; [0].x the gravity ratio when 2
 @group(0) @binding(8) var<storage, read> grad: array<vec4<f32>>;
+
+// ρ₀ g / c₀² of this evaluation (P.hydrostatic, scaled by the gravity ratio in the
+// resident state)
+var<private> hydrostatic: f32;
 
 fn key(x: u32, y: u32, z: u32, boundary: u32) -> u32 {
     return ((z * P.ny + y) * 2u + boundary) * P.nx + x;
@@ -125,7 +131,7 @@ fn row(
             (*s).nu = max((*s).nu, nu);
         }
         if diff {
-            var psi = v.w - t_v.w - P.hydrostatic * rz;
+            var psi = v.w - t_v.w - hydrostatic * rz;
             if P.gradient == 1u {
                 let g = t_g + grad[j].xyz;
                 psi += 0.5 * (g.x * rx + g.y * ry + g.z * rz);
@@ -153,8 +159,11 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
     let t_v = velr[i];
     let t_p = props[i];
     var t_g = vec3<f32>(0.0);
+    hydrostatic = P.hydrostatic;
     if P.gradient == 1u {
         t_g = grad[i].xyz;
+    } else if P.gradient == 2u {
+        hydrostatic *= grad[0].x;
     }
     var s = Sums(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     let r = P.radius;

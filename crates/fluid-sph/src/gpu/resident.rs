@@ -24,6 +24,9 @@ use crate::simulation::{Bounds, Setup};
 /// Steps recorded per submission.
 const BATCH: usize = 32;
 
+/// Bytes of the clock.
+const CLOCK: u64 = std::mem::size_of::<Clock>() as u64;
+
 /// Timestamp queries per submission (two per pass; a batch of 32 steps uses 384).
 const MAX_QUERIES: u32 = 1024;
 
@@ -103,8 +106,6 @@ pub fn unsupported(setup: &Setup) -> Option<&'static str> {
         Some("Antuono diffusion")
     } else if s.shifting.is_some() {
         Some("particle shifting")
-    } else if s.gravity_ramp.is_some() {
-        Some("a gravity ramp")
     } else {
         None
     }
@@ -208,6 +209,11 @@ impl ResidentGrid {
     pub fn corner(&self, c: [u32; 3]) -> [f64; 3] {
         [0, 1, 2].map(|a| self.origin[a] + c[a] as f64 * self.cell[a])
     }
+}
+
+/// Starts the gravity ratio at 1 (full gravity).
+fn start_at_full_gravity(queue: &wgpu::Queue, ratio: &wgpu::Buffer) {
+    queue.write_buffer(ratio, 0, bytemuck::cast_slice(&[1.0f32, 0.0, 0.0, 0.0]));
 }
 
 /// A run's state on the GPU and the stages that step it.
@@ -314,12 +320,16 @@ impl GpuResident {
         let acc = storage_buffer(d, "acc", n as u64 * 16);
         let nu = storage_buffer(d, "nu", n as u64 * 4);
         let props = storage_buffer(d, "props", n as u64 * 16);
-        let grad = storage_buffer(d, "grad (unused)", 16);
+        // the pair kernel's gradient binding carries the gravity ratio here
+        let gravity_ratio = storage_buffer(d, "gravity ratio", 16);
+        start_at_full_gravity(&ctx.queue, &gravity_ratio);
         let max = ctx.limits.max_compute_workgroups_per_dimension;
         let g = workgroups(n, WORKGROUP, max);
         let eos = &constants.eos;
         let rho0 = eos.rho0;
         let pair_params = Params {
+            // the Fourtakas term follows a ramped gravity through the ratio
+            gradient: if scheme.gravity_ramp.is_some() { 2 } else { 0 },
             radius_y: grid.radius_y as i32,
             cell_y,
             periodic_y: grid.periodic_y as u32,
@@ -342,7 +352,7 @@ impl GpuResident {
                     (5, &sorter.key_start),
                     (6, &acc),
                     (7, &nu),
-                    (8, &grad),
+                    (8, &gravity_ratio),
                 ],
             )
         });
@@ -373,6 +383,7 @@ impl GpuResident {
             cell_y,
             periodic_y: grid.periodic_y as u32,
             mirror: grid.mirror,
+            ramp: scheme.gravity_ramp.unwrap_or(0.0) as f32,
             ..Default::default()
         };
         let zones: Vec<[f32; 4]> = damping
@@ -395,6 +406,7 @@ impl GpuResident {
                 acc: &acc,
                 nu: &nu,
                 props: &props,
+                gravity_ratio: &gravity_ratio,
             },
             BATCH,
             &zones,
@@ -434,7 +446,7 @@ impl GpuResident {
         let report = storage_buffer(
             d,
             "report",
-            32 + (BATCH + outputs) as u64 * 4 + MAX_QUERIES as u64 * 8,
+            CLOCK + 16 + (BATCH + outputs) as u64 * 4 + MAX_QUERIES as u64 * 8,
         );
         let mut me = Self {
             stage_clock,
@@ -450,7 +462,7 @@ impl GpuResident {
             pair_bind,
             pair_groups: (g.0, g.1),
             report,
-            _keep: vec![acc, nu, props, grad, pair_uniform],
+            _keep: vec![acc, nu, props, gravity_ratio, pair_uniform],
             pairs,
         };
         me.upload(parts)?;
@@ -588,6 +600,7 @@ impl GpuResident {
         self.sorter.encode(enc, from, self.stamps(Stage::Sort));
         let to = 1 - from;
         let mut pass = self.begin(enc, "pair terms", Stage::Pairs);
+        self.integrator.encode_gravity(&mut pass, from == 0);
         self.integrator.encode_props(&mut pass, to);
         pass.set_pipeline(&self.pairs.pipeline);
         pass.set_bind_group(0, &self.pair_bind[to], &[]);
@@ -595,12 +608,18 @@ impl GpuResident {
         to
     }
 
-    /// Takes up to `steps` steps (at most one batch) from step number `first`, for a
-    /// state without a body.
-    pub fn run_batch(&mut self, first: u64, steps: usize) -> Result<Batch, SphError> {
+    /// Takes up to `steps` steps (at most one batch) from step number `first` at time
+    /// `t`, where gravity is `g`, for a state without a body.
+    pub fn run_batch(
+        &mut self,
+        first: u64,
+        t: f64,
+        g: f64,
+        steps: usize,
+    ) -> Result<Batch, SphError> {
         let steps = steps.min(BATCH);
         let ctx = &self.pairs.ctx;
-        self.integrator.start_batch(&ctx.queue, first as u32);
+        self.integrator.start_batch(&ctx.queue, first as u32, t, g);
         let mut enc = ctx
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -635,11 +654,12 @@ impl GpuResident {
     fn report(&self, mut enc: wgpu::CommandEncoder, steps: usize) -> Result<Report, SphError> {
         let ctx = &self.pairs.ctx;
         let i = &self.integrator;
-        enc.copy_buffer_to_buffer(&i.clock, 0, &self.report, 0, 16);
-        enc.copy_buffer_to_buffer(&i.flags, 0, &self.report, 16, 16);
+        enc.copy_buffer_to_buffer(&i.clock, 0, &self.report, 0, CLOCK);
+        enc.copy_buffer_to_buffer(&i.flags, 0, &self.report, CLOCK, 16);
         let dts = steps.max(1) as u64 * 4;
-        enc.copy_buffer_to_buffer(&i.dts, 0, &self.report, 32, dts);
-        let mut bytes = 32 + dts;
+        let head = CLOCK + 16;
+        enc.copy_buffer_to_buffer(&i.dts, 0, &self.report, head, dts);
+        let mut bytes = head + dts;
         if let Some(b) = &self.body {
             let g = b.outputs as u64 * 4;
             enc.copy_buffer_to_buffer(&b.generalised, 0, &self.report, bytes, g);
@@ -674,9 +694,10 @@ impl GpuResident {
             }
             self.timings.set(timings);
         }
-        let clock: Clock = bytemuck::pod_read_unaligned(&data[..16]);
-        let flags: [u32; 4] = bytemuck::pod_read_unaligned(&data[16..32]);
-        let end = 32 + dts as usize;
+        let c = CLOCK as usize;
+        let clock: Clock = bytemuck::pod_read_unaligned(&data[..c]);
+        let flags: [u32; 4] = bytemuck::pod_read_unaligned(&data[c..c + 16]);
+        let end = head as usize + dts as usize;
         let generalised_end = stamps_at as usize;
         let floats = |b: &[u8]| -> Vec<f32> {
             b.chunks_exact(4)
@@ -686,12 +707,13 @@ impl GpuResident {
         Ok(Report {
             clock,
             flags,
-            dts: floats(&data[32..end]),
+            dts: floats(&data[head as usize..end]),
             generalised: floats(&data[end..generalised_end]),
         })
     }
 
-    /// One step with the body moved by `driver` (whose forces come from the GPU):
+    /// One step at time `t` (gravity `g`) with the body moved by `driver` (whose forces
+    /// come from the GPU):
     /// three submissions, as the driver needs the forces at t to give the kinematics at
     /// t + dt/2, and those at t + dt/2 for t + dt. Only the generalised forces, the
     /// time step and the flags come back.
@@ -699,6 +721,7 @@ impl GpuResident {
         &mut self,
         step: u64,
         t: f64,
+        g: f64,
         driver: &mut dyn BodyDriver,
     ) -> Result<BodyStep, SphError> {
         let body = self.body.as_ref().expect("a body stage");
@@ -707,7 +730,7 @@ impl GpuResident {
             ctx.device
                 .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) })
         };
-        self.integrator.start_batch(&ctx.queue, step as u32);
+        self.integrator.start_batch(&ctx.queue, step as u32, t, g);
         // predictor: body at t, evaluation, forces, time step, half kick and drift
         let kinematics = driver.start(t);
         body.set_kinematics(&ctx.queue, &kinematics)?;
