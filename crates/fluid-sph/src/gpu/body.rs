@@ -178,7 +178,7 @@ impl BodyStage {
                     (5, &st.id),
                     (6, &body_of),
                     (10, step.acc),
-                    (11, &st.pos0),
+                    (11, &st.mass),
                     (12, &force),
                 ],
             )

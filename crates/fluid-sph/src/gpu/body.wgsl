@@ -81,8 +81,7 @@ fn place(@builtin(global_invocation_id) gid: vec3<u32>) {
 }
 
 @group(0) @binding(10) var<storage, read_write> acc: array<vec4<f32>>;
-// (offset at n, mass)
-@group(0) @binding(11) var<storage, read_write> pos0: array<vec4<f32>>;
+@group(0) @binding(11) var<storage, read_write> mass: array<f32>;
 // m_k a_k per body particle
 @group(0) @binding(12) var<storage, read_write> force: array<vec4<f32>>;
 
@@ -96,7 +95,7 @@ fn gather_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
     if k == NONE {
         return;
     }
-    force[k] = vec4<f32>(pos0[i].w * acc[i].xyz, 0.0);
+    force[k] = vec4<f32>(mass[i] * acc[i].xyz, 0.0);
 }
 
 // w_s(X_k) at [s·nb + k]

@@ -170,7 +170,7 @@ impl Integrator {
                 d,
                 &props,
                 "props",
-                &[(0, &uniform), (4, &st.vel), (5, &st.pos0), (9, pairs.props)],
+                &[(0, &uniform), (4, &st.vel), (5, &st.mass), (9, pairs.props)],
             )
         });
         let dt_partial_bind = [0, 1].map(|s| {
@@ -213,7 +213,6 @@ impl Integrator {
                     (2, &st.cell),
                     (3, &st.pos),
                     (4, &st.vel),
-                    (5, &st.pos0),
                     (6, &st.vel0),
                     (7, pairs.acc),
                 ],

@@ -4,7 +4,7 @@
 // - `dt_partial` / `dt_final`: the variable time step of eqs. (13)–(14) reduced over
 //   the fluid, dt = CFL · min(√(h/|f|), h/(c + ν)), or the fixed one; a step shorter
 //   than the floor freezes the run and is flagged;
-// - `predict`: the state at n is saved, v^{n+½} = v^n + ½dt a^n, r^{n+½} = r^n + ½dt v^n,
+// - `predict`: velocity and density at n are saved, v^{n+½} = v^n + ½dt a^n, r^{n+½} = r^n + ½dt v^n,
 //   ρ^{n+½} = ρ^n + ½dt Dρ^n (boundary particles: density only, floored at ρ₀ if asked);
 // - `correct`: v^{n+1} = v^n + dt a^{n+½}, r^{n+1} = r^{n+½} + ½dt v^{n+1},
 //   ρ^{n+1} = ρ^n + dt Dρ^{n+½};
@@ -73,8 +73,7 @@ const NONE: u32 = 0xffffffffu;
 @group(0) @binding(3) var<storage, read_write> pos: array<vec4<f32>>;
 // (velocity, ρ − ρ₀)
 @group(0) @binding(4) var<storage, read_write> vel: array<vec4<f32>>;
-// (offset at n, mass)
-@group(0) @binding(5) var<storage, read_write> pos0: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read_write> mass: array<f32>;
 // (velocity at n, ρ − ρ₀ at n)
 @group(0) @binding(6) var<storage, read_write> vel0: array<vec4<f32>>;
 // pair kernel output (acceleration without gravity, dρ/dt), and ν
@@ -145,7 +144,7 @@ fn props_of(@builtin(global_invocation_id) gid: vec3<u32>) {
     } else {
         c = K.c0 * pow(1.0 + e, 0.5 * (K.gamma - 1.0));
     }
-    let m = pos0[i].w;
+    let m = mass[i];
     props[i] = vec4<f32>(p / (rho * rho), c, m, m / rho);
 }
 
@@ -241,7 +240,6 @@ fn predict(@builtin(global_invocation_id) gid: vec3<u32>) {
     let p = pos[i];
     let v = vel[i];
     let a = acc[i];
-    pos0[i] = vec4<f32>(p.xyz, pos0[i].w);
     vel0[i] = v;
     var d = v.w + h * a.w;
     if cell[i].w != 0 {

@@ -495,7 +495,7 @@ impl GpuResident {
         let mut cell = Vec::with_capacity(self.n);
         let mut pos = Vec::with_capacity(self.n);
         let mut vel = Vec::with_capacity(self.n);
-        let mut pos0 = Vec::with_capacity(self.n);
+        let mut mass = Vec::with_capacity(self.n);
         for i in 0..self.n {
             let p = parts.pos[i];
             let c = grid.cell_of(p);
@@ -519,7 +519,7 @@ impl GpuResident {
                 v[2] as f32,
                 (parts.rho[i] - self.rho0) as f32,
             ]);
-            pos0.push([0.0, 0.0, 0.0, parts.mass[i] as f32]);
+            mass.push(parts.mass[i] as f32);
         }
         // the GPU's identities: the particles' own where they number them 0 … n − 1
         // (so a restored state sorts within its cells as the uninterrupted run did),
@@ -544,7 +544,7 @@ impl GpuResident {
         q.write_buffer(&s.cell, 0, bytemuck::cast_slice(&cell));
         q.write_buffer(&s.pos, 0, bytemuck::cast_slice(&pos));
         q.write_buffer(&s.vel, 0, bytemuck::cast_slice(&vel));
-        q.write_buffer(&s.pos0, 0, bytemuck::cast_slice(&pos0));
+        q.write_buffer(&s.mass, 0, bytemuck::cast_slice(&mass));
         q.write_buffer(&s.vel0, 0, bytemuck::cast_slice(&vel));
         q.write_buffer(&s.id, 0, bytemuck::cast_slice(&ids));
         if let Some(b) = &self.body {

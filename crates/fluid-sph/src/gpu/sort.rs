@@ -49,10 +49,11 @@ pub(crate) struct StateBuffers {
     pub pos: wgpu::Buffer,
     /// (velocity, ρ − ρ₀).
     pub vel: wgpu::Buffer,
-    /// (offset at the step's start, mass).
-    pub pos0: wgpu::Buffer,
-    /// (velocity, ρ − ρ₀ at the step's start).
+    /// (velocity, ρ − ρ₀ at the step's start: the predictor's saved state; positions
+    /// need none, the corrector finishing from the half-step ones).
     pub vel0: wgpu::Buffer,
+    /// Mass.
+    pub mass: wgpu::Buffer,
     /// Stable identity (index into the host's template).
     pub id: wgpu::Buffer,
 }
@@ -65,19 +66,24 @@ impl StateBuffers {
             cell: v4("cell"),
             pos: v4("pos"),
             vel: v4("vel"),
-            pos0: v4("pos0"),
             vel0: v4("vel0"),
+            mass: storage_buffer(device, "mass", n as u64 * 4),
             id: storage_buffer(device, "id", n as u64 * 4),
         }
     }
 
     /// The arrays of four words per particle.
-    fn vec4s(&self) -> [&wgpu::Buffer; 5] {
-        [&self.cell, &self.pos, &self.vel, &self.pos0, &self.vel0]
+    fn vec4s(&self) -> [&wgpu::Buffer; 4] {
+        [&self.cell, &self.pos, &self.vel, &self.vel0]
+    }
+
+    /// The arrays of one word per particle.
+    fn words(&self) -> [&wgpu::Buffer; 2] {
+        [&self.mass, &self.id]
     }
 
     /// Bytes per particle.
-    pub const BYTES: usize = 5 * 16 + 4;
+    pub const BYTES: usize = 4 * 16 + 2 * 4;
 }
 
 /// One level of the prefix sum.
@@ -101,7 +107,7 @@ pub(crate) struct Sorter {
     bin_bind: [wgpu::BindGroup; 2],
     scatter_bind: wgpu::BindGroup,
     sort_bind: [wgpu::BindGroup; 2],
-    /// From parity p into 1 − p: the five vec4 arrays, then the identities.
+    /// From parity p into 1 − p: the four vec4 arrays, then mass and identity.
     permute_bind: [Vec<wgpu::BindGroup>; 2],
     levels: Vec<Level>,
     particle_groups: (u32, u32),
@@ -181,7 +187,6 @@ impl Sorter {
                     (0, &uniform),
                     (1, &st.cell),
                     (2, &st.pos),
-                    (3, &st.pos0),
                     (4, &key),
                     (5, &rank),
                     (6, &key_start),
@@ -228,12 +233,14 @@ impl Sorter {
                     )
                 })
                 .collect();
-            v.push(bind(
-                d,
-                &permute1,
-                "permute id",
-                &[(0, &uniform), (17, &order), (20, &src.id), (21, &dst.id)],
-            ));
+            for (a, b) in src.words().iter().zip(dst.words()) {
+                v.push(bind(
+                    d,
+                    &permute1,
+                    "permute words",
+                    &[(0, &uniform), (17, &order), (20, a), (21, b)],
+                ));
+            }
             v
         });
         // prefix-sum levels: the key counts, then each level's block sums, until one
@@ -338,13 +345,15 @@ impl Sorter {
         pass.dispatch_workgroups(self.key_groups.0, self.key_groups.1, 1);
         let binds = &self.permute_bind[from];
         pass.set_pipeline(&self.permute4);
-        for b in &binds[..5] {
+        for b in &binds[..4] {
             pass.set_bind_group(0, b, &[]);
             pass.dispatch_workgroups(px, py, 1);
         }
         pass.set_pipeline(&self.permute1);
-        pass.set_bind_group(0, &binds[5], &[]);
-        pass.dispatch_workgroups(px, py, 1);
+        for b in &binds[4..] {
+            pass.set_bind_group(0, b, &[]);
+            pass.dispatch_workgroups(px, py, 1);
+        }
     }
 }
 

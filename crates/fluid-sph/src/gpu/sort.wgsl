@@ -43,8 +43,6 @@ struct ScanParams {
 @group(0) @binding(1) var<storage, read_write> bin_cell: array<vec4<i32>>;
 // (offset from the cell's lower corner, cell x as f32)
 @group(0) @binding(2) var<storage, read_write> bin_pos: array<vec4<f32>>;
-// (offset at the step's start, mass)
-@group(0) @binding(3) var<storage, read_write> bin_pos0: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read_write> bin_key: array<u32>;
 @group(0) @binding(5) var<storage, read_write> bin_rank: array<u32>;
 @group(0) @binding(6) var<storage, read_write> bin_count: array<atomic<u32>>;
@@ -61,7 +59,6 @@ fn bin(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let c = bin_cell[i];
     var p = bin_pos[i];
-    var p0 = bin_pos0[i];
     let side = vec3<f32>(S.cell, S.cell_y, S.cell);
     let moved = vec3<i32>(floor(p.xyz / side));
     let top = vec3<i32>(i32(S.nx) - 1, i32(S.ny) - 1, i32(S.nz) - 1);
@@ -76,10 +73,8 @@ fn bin(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let shift = vec3<f32>(dc) * side;
     p = vec4<f32>(p.xyz - shift, f32(nc.x));
-    p0 = vec4<f32>(p0.xyz - shift, p0.w);
     bin_cell[i] = vec4<i32>(nc, c.w);
     bin_pos[i] = p;
-    bin_pos0[i] = p0;
     var boundary = 0u;
     if c.w != 0 {
         boundary = 1u;
