@@ -110,7 +110,7 @@ fn time_backends(setup: &Setup, steps: u64, backends: &[BenchBackend]) -> Result
         );
         if let Some(bytes) = sim.resident_gpu_bytes_per_particle() {
             println!(
-                "  GPU bytes per particle: {bytes:.0} (the whole state, two copies for the sort, and its scratch)"
+                "  GPU bytes per particle: {bytes:.0} (the whole state, the pair kernel's inputs and outputs, the sort's scratch)"
             );
         } else if b != Backend::Cpu && sim.backend_name().starts_with("gpu") {
             println!(

@@ -46,8 +46,8 @@ pub(crate) struct BodyStage {
     place: wgpu::ComputePipeline,
     gather: wgpu::ComputePipeline,
     project: wgpu::ComputePipeline,
-    place_bind: [wgpu::BindGroup; 2],
-    gather_bind: [wgpu::BindGroup; 2],
+    place_bind: wgpu::BindGroup,
+    gather_bind: wgpu::BindGroup,
     project_bind: wgpu::BindGroup,
     kin: wgpu::Buffer,
     /// Body-local index of each GPU identity.
@@ -76,13 +76,13 @@ impl BodyStage {
     }
 
     /// The stage for `body`, whose particles are those of `template` with a body
-    /// index, over the two state sets; [`BodyStage::set_body_of`] must follow.
+    /// index, over `state`; [`BodyStage::set_body_of`] must follow.
     pub fn new(
         ctx: &GpuContext,
         body: &LinearBody,
         template: &Particles,
         grid: &ResidentGrid,
-        states: &[StateBuffers; 2],
+        state: &StateBuffers,
         step: &StepArrays,
     ) -> Result<Self, SphError> {
         if let Some(why) = Self::unsupported(body) {
@@ -147,8 +147,8 @@ impl BodyStage {
         let force = storage_buffer(d, "body forces", nb as u64 * 16);
         let outputs = body.projection.len() + 3;
         let generalised = storage_buffer(d, "generalised forces", outputs as u64 * 4);
-        let place_bind = [0, 1].map(|s| {
-            let st = &states[s];
+        let place_bind = {
+            let st = state;
             bind(
                 d,
                 &place,
@@ -166,9 +166,9 @@ impl BodyStage {
                     (9, step.clock),
                 ],
             )
-        });
-        let gather_bind = [0, 1].map(|s| {
-            let st = &states[s];
+        };
+        let gather_bind = {
+            let st = state;
             bind(
                 d,
                 &gather,
@@ -182,7 +182,7 @@ impl BodyStage {
                     (12, &force),
                 ],
             )
-        });
+        };
         let project_bind = bind(
             d,
             &project,
@@ -238,18 +238,18 @@ impl BodyStage {
         Ok(())
     }
 
-    /// Records the placement of the body particles of state `s`.
-    pub fn encode_place(&self, pass: &mut wgpu::ComputePass, s: usize) {
+    /// Records the placement of the body particles.
+    pub fn encode_place(&self, pass: &mut wgpu::ComputePass) {
         pass.set_pipeline(&self.place);
-        pass.set_bind_group(0, &self.place_bind[s], &[]);
+        pass.set_bind_group(0, &self.place_bind, &[]);
         pass.dispatch_workgroups(self.groups.0, self.groups.1, 1);
     }
 
-    /// Records the force on the body particles of state `s` (the last evaluation's
-    /// output) and its projection.
-    pub fn encode_forces(&self, pass: &mut wgpu::ComputePass, s: usize) {
+    /// Records the force on the body particles (the last evaluation's output) and its
+    /// projection.
+    pub fn encode_forces(&self, pass: &mut wgpu::ComputePass) {
         pass.set_pipeline(&self.gather);
-        pass.set_bind_group(0, &self.gather_bind[s], &[]);
+        pass.set_bind_group(0, &self.gather_bind, &[]);
         pass.dispatch_workgroups(self.groups.0, self.groups.1, 1);
         pass.set_pipeline(&self.project);
         pass.set_bind_group(0, &self.project_bind, &[]);

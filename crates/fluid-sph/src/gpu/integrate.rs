@@ -76,13 +76,13 @@ pub(crate) struct Integrator {
     gravity_now: wgpu::ComputePipeline,
     gravity_half: wgpu::ComputePipeline,
     gravity_bind: [wgpu::BindGroup; 2],
-    props_bind: [wgpu::BindGroup; 2],
-    dt_partial_bind: [wgpu::BindGroup; 2],
+    props_bind: wgpu::BindGroup,
+    dt_partial_bind: wgpu::BindGroup,
     dt_final_bind: wgpu::BindGroup,
-    predict_bind: [wgpu::BindGroup; 2],
-    correct_bind: [wgpu::BindGroup; 2],
-    boundaries_bind: [wgpu::BindGroup; 2],
-    check_bind: [wgpu::BindGroup; 2],
+    predict_bind: wgpu::BindGroup,
+    correct_bind: wgpu::BindGroup,
+    boundaries_bind: wgpu::BindGroup,
+    check_bind: wgpu::BindGroup,
     advance_bind: wgpu::BindGroup,
     particle_groups: (u32, u32),
     reduce_groups: (u32, u32),
@@ -109,12 +109,12 @@ pub(crate) struct PairArrays<'a> {
 
 impl Integrator {
     /// The step for `params` (its `row_width`, `groups` and `zones` are filled in
-    /// here), over the two state sets, for batches of up to `batch` steps, with damping
+    /// here), over `state`, for batches of up to `batch` steps, with damping
     /// `zones` (axis, start, end, σ_max; positions from the grid's origin).
     pub fn new(
         ctx: &GpuContext,
         mut params: StepParams,
-        states: &[StateBuffers; 2],
+        state: &StateBuffers,
         pairs: &PairArrays,
         batch: usize,
         zones: &[[f32; 4]],
@@ -164,16 +164,16 @@ impl Integrator {
         let flags = storage_buffer(d, "flags", 16);
         let dts = storage_buffer(d, "time steps", batch as u64 * 4);
         let partials = storage_buffer(d, "dt partials", params.groups as u64 * 8);
-        let props_bind = [0, 1].map(|s| {
-            let st = &states[s];
+        let props_bind = {
+            let st = state;
             bind(
                 d,
                 &props,
                 "props",
                 &[(0, &uniform), (4, &st.vel), (5, &st.mass), (9, pairs.props)],
             )
-        });
-        let dt_partial_bind = [0, 1].map(|s| {
+        };
+        let dt_partial_bind = {
             bind(
                 d,
                 &dt_partial,
@@ -181,14 +181,14 @@ impl Integrator {
                 &[
                     (0, &uniform),
                     (1, &clock),
-                    (2, &states[s].cell),
+                    (2, &state.cell),
                     (7, pairs.acc),
                     (8, pairs.nu),
                     (9, pairs.props),
                     (10, &partials),
                 ],
             )
-        });
+        };
         let dt_final_bind = bind(
             d,
             &dt_final,
@@ -201,8 +201,8 @@ impl Integrator {
                 (12, &flags),
             ],
         );
-        let predict_bind = [0, 1].map(|s| {
-            let st = &states[s];
+        let predict_bind = {
+            let st = state;
             bind(
                 d,
                 &predict,
@@ -217,10 +217,10 @@ impl Integrator {
                     (7, pairs.acc),
                 ],
             )
-        });
+        };
         // the corrector finishes from the half-step positions: no saved offsets
-        let correct_bind = [0, 1].map(|s| {
-            let st = &states[s];
+        let correct_bind = {
+            let st = state;
             bind(
                 d,
                 &correct,
@@ -235,9 +235,9 @@ impl Integrator {
                     (7, pairs.acc),
                 ],
             )
-        });
-        let boundaries_bind = [0, 1].map(|s| {
-            let st = &states[s];
+        };
+        let boundaries_bind = {
+            let st = state;
             bind(
                 d,
                 &boundaries,
@@ -251,9 +251,9 @@ impl Integrator {
                     (14, &zone_buffer),
                 ],
             )
-        });
-        let check_bind = [0, 1].map(|s| {
-            let st = &states[s];
+        };
+        let check_bind = {
+            let st = state;
             bind(
                 d,
                 &check,
@@ -268,7 +268,7 @@ impl Integrator {
                     (13, &st.id),
                 ],
             )
-        });
+        };
         let advance_bind = bind(
             d,
             &advance,
@@ -346,42 +346,42 @@ impl Integrator {
         pass.dispatch_workgroups(1, 1, 1);
     }
 
-    /// Records the properties of state `s` for the pair kernel.
-    pub fn encode_props(&self, pass: &mut wgpu::ComputePass, s: usize) {
+    /// Records the properties for the pair kernel.
+    pub fn encode_props(&self, pass: &mut wgpu::ComputePass) {
         pass.set_pipeline(&self.props);
-        pass.set_bind_group(0, &self.props_bind[s], &[]);
+        pass.set_bind_group(0, &self.props_bind, &[]);
         pass.dispatch_workgroups(self.particle_groups.0, self.particle_groups.1, 1);
     }
 
-    /// Records the time-step reduction over state `s` and the predictor on it.
-    pub fn encode_predict(&self, pass: &mut wgpu::ComputePass, s: usize) {
+    /// Records the time-step reduction and the predictor.
+    pub fn encode_predict(&self, pass: &mut wgpu::ComputePass) {
         pass.set_pipeline(&self.dt_partial);
-        pass.set_bind_group(0, &self.dt_partial_bind[s], &[]);
+        pass.set_bind_group(0, &self.dt_partial_bind, &[]);
         pass.dispatch_workgroups(self.reduce_groups.0, self.reduce_groups.1, 1);
         pass.set_pipeline(&self.dt_final);
         pass.set_bind_group(0, &self.dt_final_bind, &[]);
         pass.dispatch_workgroups(1, 1, 1);
         pass.set_pipeline(&self.predict);
-        pass.set_bind_group(0, &self.predict_bind[s], &[]);
+        pass.set_bind_group(0, &self.predict_bind, &[]);
         pass.dispatch_workgroups(self.particle_groups.0, self.particle_groups.1, 1);
     }
 
-    /// Records the corrector on state `s`.
-    pub fn encode_correct(&self, pass: &mut wgpu::ComputePass, s: usize) {
+    /// Records the corrector.
+    pub fn encode_correct(&self, pass: &mut wgpu::ComputePass) {
         pass.set_pipeline(&self.correct);
-        pass.set_bind_group(0, &self.correct_bind[s], &[]);
+        pass.set_bind_group(0, &self.correct_bind, &[]);
         pass.dispatch_workgroups(self.particle_groups.0, self.particle_groups.1, 1);
     }
 
-    /// Records the damping zones, mirror reflections, checks and step count on state
-    /// `s` (after the body has been placed at the step's end).
-    pub fn encode_finish(&self, pass: &mut wgpu::ComputePass, s: usize) {
+    /// Records the damping zones, mirror reflections, checks and step count (after the
+    /// body has been placed at the step's end).
+    pub fn encode_finish(&self, pass: &mut wgpu::ComputePass) {
         let (gx, gy) = self.particle_groups;
         pass.set_pipeline(&self.boundaries);
-        pass.set_bind_group(0, &self.boundaries_bind[s], &[]);
+        pass.set_bind_group(0, &self.boundaries_bind, &[]);
         pass.dispatch_workgroups(gx, gy, 1);
         pass.set_pipeline(&self.check);
-        pass.set_bind_group(0, &self.check_bind[s], &[]);
+        pass.set_bind_group(0, &self.check_bind, &[]);
         pass.dispatch_workgroups(gx, gy, 1);
         pass.set_pipeline(&self.advance);
         pass.set_bind_group(0, &self.advance_bind, &[]);

@@ -27,8 +27,8 @@ const BATCH: usize = 32;
 /// Bytes of the clock.
 const CLOCK: u64 = std::mem::size_of::<Clock>() as u64;
 
-/// Timestamp queries per submission (two per pass; a batch of 32 steps uses 384).
-const MAX_QUERIES: u32 = 1024;
+/// Timestamp queries per submission (two per pass: a batch of 32 steps uses 1152).
+const MAX_QUERIES: u32 = 2048;
 
 /// GPU time by stage of the resident step, from timestamps around its passes.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -223,10 +223,10 @@ pub struct GpuResident {
     n: usize,
     rho0: f64,
     template: Particles,
-    states: [StateBuffers; 2],
+    state: StateBuffers,
     sorter: Sorter,
     integrator: Integrator,
-    pair_bind: [wgpu::BindGroup; 2],
+    pair_bind: wgpu::BindGroup,
     pair_groups: (u32, u32),
     body: Option<BodyStage>,
     report: wgpu::Buffer,
@@ -313,10 +313,10 @@ impl GpuResident {
         )?;
         pairs.check_limits(n, grid.keys())?;
         let d = &ctx.device;
-        let states = [StateBuffers::new(d, n), StateBuffers::new(d, n)];
+        let state = StateBuffers::new(d, n);
         let cell = grid.cell[0] as f32;
         let cell_y = grid.cell[1] as f32;
-        let sorter = Sorter::new(ctx, n, grid.dims, [cell, cell_y], grid.periodic_y, &states)?;
+        let sorter = Sorter::new(ctx, n, grid.dims, [cell, cell_y], grid.periodic_y, &state)?;
         let acc = storage_buffer(d, "acc", n as u64 * 16);
         let nu = storage_buffer(d, "nu", n as u64 * 4);
         let props = storage_buffer(d, "props", n as u64 * 16);
@@ -337,8 +337,8 @@ impl GpuResident {
             ..Params::new(k, grid.dims, n, n, g.2, rho0 as f32)
         };
         let pair_uniform = uniform_buffer(d, &ctx.queue, "pair params", &pair_params);
-        let pair_bind = [0, 1].map(|s| {
-            let st = &states[s];
+        let pair_bind = {
+            let st = &state;
             bind(
                 d,
                 &pairs.pipeline,
@@ -355,7 +355,7 @@ impl GpuResident {
                     (8, &gravity_ratio),
                 ],
             )
-        });
+        };
         let ext = grid.extent.map(|x| x as f32);
         let [lo, hi] = scheme.density_band;
         let params = StepParams {
@@ -401,7 +401,7 @@ impl GpuResident {
         let integrator = Integrator::new(
             ctx,
             params,
-            &states,
+            &state,
             &PairArrays {
                 acc: &acc,
                 nu: &nu,
@@ -419,7 +419,7 @@ impl GpuResident {
                 body,
                 parts,
                 &grid,
-                &states,
+                &state,
                 &StepArrays {
                     acc: &acc,
                     clock: &integrator.clock,
@@ -456,7 +456,7 @@ impl GpuResident {
             n,
             rho0,
             template: Particles::default(),
-            states,
+            state,
             sorter,
             integrator,
             pair_bind,
@@ -474,11 +474,10 @@ impl GpuResident {
         &self.pairs.ctx.adapter
     }
 
-    /// GPU bytes per particle: two state sets (the sort gathers from one into the
-    /// other), the pair kernel's properties and outputs, the sort's scratch arrays, and
-    /// the key starts spread over the particles.
+    /// GPU bytes per particle: the state, the pair kernel's properties and outputs, the
+    /// sort's scratch arrays, and the key starts spread over the particles.
     pub fn bytes_per_particle(&self) -> f64 {
-        (2 * StateBuffers::BYTES + 16 + 16 + 4 + Sorter::BYTES_PER_PARTICLE) as f64
+        (StateBuffers::BYTES + 16 + 16 + 4 + Sorter::BYTES_PER_PARTICLE) as f64
             + Integrator::BYTES_PER_PARTICLE
             + (self.grid.keys() + 1) as f64 * 4.0 / self.n as f64
     }
@@ -540,7 +539,7 @@ impl GpuResident {
             ((0..self.n as u32).collect(), parts.clone())
         };
         let q = &self.pairs.ctx.queue;
-        let s = &self.states[0];
+        let s = &self.state;
         q.write_buffer(&s.cell, 0, bytemuck::cast_slice(&cell));
         q.write_buffer(&s.pos, 0, bytemuck::cast_slice(&pos));
         q.write_buffer(&s.vel, 0, bytemuck::cast_slice(&vel));
@@ -595,17 +594,16 @@ impl GpuResident {
         })
     }
 
-    /// Records one evaluation: sort state `from` into 1 − `from`, properties, pairs.
-    fn encode_evaluation(&self, enc: &mut wgpu::CommandEncoder, from: usize) -> usize {
-        self.sorter.encode(enc, from, self.stamps(Stage::Sort));
-        let to = 1 - from;
+    /// Records one evaluation: sort, gravity ratio (at the step's start for the
+    /// `predictor`, else at its middle), properties, pairs.
+    fn encode_evaluation(&self, enc: &mut wgpu::CommandEncoder, predictor: bool) {
+        self.sorter.encode(enc, &|| self.stamps(Stage::Sort));
         let mut pass = self.begin(enc, "pair terms", Stage::Pairs);
-        self.integrator.encode_gravity(&mut pass, from == 0);
-        self.integrator.encode_props(&mut pass, to);
+        self.integrator.encode_gravity(&mut pass, predictor);
+        self.integrator.encode_props(&mut pass);
         pass.set_pipeline(&self.pairs.pipeline);
-        pass.set_bind_group(0, &self.pair_bind[to], &[]);
+        pass.set_bind_group(0, &self.pair_bind, &[]);
         pass.dispatch_workgroups(self.pair_groups.0, self.pair_groups.1, 1);
-        to
     }
 
     /// Takes up to `steps` steps (at most one batch) from step number `first` at time
@@ -626,16 +624,15 @@ impl GpuResident {
                 label: Some("resident steps"),
             });
         for _ in 0..steps {
-            // the state is in set 0 at the start of a step
-            let half = self.encode_evaluation(&mut enc, 0);
+            self.encode_evaluation(&mut enc, true);
             {
                 let mut pass = self.begin(&mut enc, "time step and predictor", Stage::Integrate);
-                self.integrator.encode_predict(&mut pass, half);
+                self.integrator.encode_predict(&mut pass);
             }
-            let end = self.encode_evaluation(&mut enc, half);
+            self.encode_evaluation(&mut enc, false);
             let mut pass = self.begin(&mut enc, "corrector", Stage::Integrate);
-            self.integrator.encode_correct(&mut pass, end);
-            self.integrator.encode_finish(&mut pass, end);
+            self.integrator.encode_correct(&mut pass);
+            self.integrator.encode_finish(&mut pass);
         }
         let Report {
             clock, flags, dts, ..
@@ -735,12 +732,12 @@ impl GpuResident {
         let kinematics = driver.start(t);
         body.set_kinematics(&ctx.queue, &kinematics)?;
         let mut enc = encoder("body step: predictor");
-        body.encode_place(&mut self.begin(&mut enc, "place body", Stage::Body), 0);
-        let half = self.encode_evaluation(&mut enc, 0);
+        body.encode_place(&mut self.begin(&mut enc, "place body", Stage::Body));
+        self.encode_evaluation(&mut enc, true);
         {
             let mut p = self.begin(&mut enc, "body forces and predictor", Stage::Integrate);
-            body.encode_forces(&mut p, half);
-            self.integrator.encode_predict(&mut p, half);
+            body.encode_forces(&mut p);
+            self.integrator.encode_predict(&mut p);
         }
         let Report {
             clock,
@@ -773,12 +770,12 @@ impl GpuResident {
         let body = self.body.as_ref().expect("a body stage");
         body.set_kinematics(&ctx.queue, &driver.half_step(t, dt, &forces))?;
         let mut enc = encoder("body step: corrector");
-        body.encode_place(&mut self.begin(&mut enc, "place body", Stage::Body), half);
-        let end = self.encode_evaluation(&mut enc, half);
+        body.encode_place(&mut self.begin(&mut enc, "place body", Stage::Body));
+        self.encode_evaluation(&mut enc, false);
         {
             let mut p = self.begin(&mut enc, "body forces and corrector", Stage::Integrate);
-            body.encode_forces(&mut p, end);
-            self.integrator.encode_correct(&mut p, end);
+            body.encode_forces(&mut p);
+            self.integrator.encode_correct(&mut p);
         }
         let (forces_half, _) = split(&self.report(enc, 1)?.generalised);
         // the body at t + dt, then damping, mirrors, checks
@@ -786,8 +783,8 @@ impl GpuResident {
         let mut enc = encoder("body step: end");
         {
             let mut p = self.begin(&mut enc, "place body and finish", Stage::Integrate);
-            body.encode_place(&mut p, end);
-            self.integrator.encode_finish(&mut p, end);
+            body.encode_place(&mut p);
+            self.integrator.encode_finish(&mut p);
         }
         let flags = self.report(enc, 1)?.flags;
         self.count_steps(1);
@@ -811,9 +808,9 @@ impl GpuResident {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("bin before read-back"),
             });
-        self.sorter.encode_bin(&mut enc, 0);
+        self.sorter.encode_bin(&mut enc);
         ctx.queue.submit([enc.finish()]);
-        let s = &self.states[0];
+        let s = &self.state;
         let n = self.n as u64;
         let cell = read_back(ctx, &s.cell, n * 16)?;
         let pos = read_back(ctx, &s.pos, n * 16)?;

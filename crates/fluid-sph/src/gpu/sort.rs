@@ -104,11 +104,13 @@ pub(crate) struct Sorter {
     sort_cells: wgpu::ComputePipeline,
     permute4: wgpu::ComputePipeline,
     permute1: wgpu::ComputePipeline,
-    bin_bind: [wgpu::BindGroup; 2],
+    bin_bind: wgpu::BindGroup,
     scatter_bind: wgpu::BindGroup,
-    sort_bind: [wgpu::BindGroup; 2],
-    /// From parity p into 1 − p: the four vec4 arrays, then mass and identity.
-    permute_bind: [Vec<wgpu::BindGroup>; 2],
+    sort_bind: wgpu::BindGroup,
+    /// Gathering each state array into `gathered` (the four vec4 arrays, then mass and
+    /// identity), the array it is copied back to, and its bytes.
+    permute_bind: Vec<(wgpu::BindGroup, wgpu::Buffer, u64)>,
+    gathered: wgpu::Buffer,
     levels: Vec<Level>,
     particle_groups: (u32, u32),
     key_groups: (u32, u32),
@@ -118,19 +120,19 @@ pub(crate) struct Sorter {
 }
 
 impl Sorter {
-    /// Bytes per particle of the scratch arrays (key, rank, order).
-    pub const BYTES_PER_PARTICLE: usize = 12;
+    /// Bytes per particle of the scratch arrays (key, rank, order, and the array each
+    /// state array is gathered into).
+    pub const BYTES_PER_PARTICLE: usize = 12 + 16;
 
-    /// The sort of `n` particles over a grid of `dims` cells of side `cell` (`cell_y`
-    /// along y, which wraps if `periodic_y`; 2 keys per cell), between the two state
-    /// sets.
+    /// The sort of the `n` particles of `state` over a grid of `dims` cells of side
+    /// `cell` (`cell_y` along y, which wraps if `periodic_y`; 2 keys per cell).
     pub fn new(
         ctx: &GpuContext,
         n: usize,
         dims: [usize; 3],
         [cell, cell_y]: [f32; 2],
         periodic_y: bool,
-        states: &[StateBuffers; 2],
+        state: &StateBuffers,
     ) -> Result<Self, SphError> {
         let d = &ctx.device;
         let max = ctx.limits.max_compute_workgroups_per_dimension;
@@ -177,8 +179,8 @@ impl Sorter {
         let rank = storage_buffer(d, "rank", n as u64 * 4);
         let order = storage_buffer(d, "order", n as u64 * 4);
         let key_start = storage_buffer(d, "key start", (keys as u64 + 1) * 4);
-        let bin_bind = [0, 1].map(|s| {
-            let st = &states[s];
+        let bin_bind = {
+            let st = state;
             bind(
                 d,
                 &bin,
@@ -192,7 +194,7 @@ impl Sorter {
                     (6, &key_start),
                 ],
             )
-        });
+        };
         let scatter_bind = bind(
             d,
             &scatter,
@@ -205,7 +207,7 @@ impl Sorter {
                 (13, &order),
             ],
         );
-        let sort_bind = [0, 1].map(|s| {
+        let sort_bind = {
             bind(
                 d,
                 &sort_cells,
@@ -214,35 +216,34 @@ impl Sorter {
                     (0, &uniform),
                     (14, &key_start),
                     (15, &order),
-                    (16, &states[s].id),
+                    (16, &state.id),
                 ],
             )
-        });
-        let permute_bind = [0, 1].map(|s| {
-            let (src, dst) = (&states[s], &states[1 - s]);
-            let mut v: Vec<wgpu::BindGroup> = src
-                .vec4s()
-                .iter()
-                .zip(dst.vec4s())
-                .map(|(a, b)| {
-                    bind(
-                        d,
-                        &permute4,
-                        "permute",
-                        &[(0, &uniform), (17, &order), (18, a), (19, b)],
-                    )
-                })
-                .collect();
-            for (a, b) in src.words().iter().zip(dst.words()) {
-                v.push(bind(
+        };
+        // each array gathered into one scratch array and copied back
+        let gathered = storage_buffer(d, "gathered", n as u64 * 16);
+        let mut permute_bind: Vec<(wgpu::BindGroup, wgpu::Buffer, u64)> = state
+            .vec4s()
+            .iter()
+            .map(|a| {
+                let g = bind(
                     d,
-                    &permute1,
-                    "permute words",
-                    &[(0, &uniform), (17, &order), (20, a), (21, b)],
-                ));
-            }
-            v
-        });
+                    &permute4,
+                    "permute",
+                    &[(0, &uniform), (17, &order), (18, a), (19, &gathered)],
+                );
+                (g, (*a).clone(), n as u64 * 16)
+            })
+            .collect();
+        for a in state.words() {
+            let g = bind(
+                d,
+                &permute1,
+                "permute words",
+                &[(0, &uniform), (17, &order), (20, a), (21, &gathered)],
+            );
+            permute_bind.push((g, a.clone(), n as u64 * 4));
+        }
         // prefix-sum levels: the key counts, then each level's block sums, until one
         // block holds them all
         let mut levels = Vec::new();
@@ -290,6 +291,7 @@ impl Sorter {
             scatter_bind,
             sort_bind,
             permute_bind,
+            gathered,
             levels,
             particle_groups: (particle_groups.0, particle_groups.1),
             key_groups: (key_groups.0, key_groups.1),
@@ -298,61 +300,68 @@ impl Sorter {
         })
     }
 
-    /// Records the binning of state `s` alone: offsets moved into the cells the
-    /// particles lie in (the counts it leaves are cleared by the next sort).
-    pub fn encode_bin(&self, enc: &mut wgpu::CommandEncoder, s: usize) {
+    /// Records the binning alone: offsets moved into the cells the particles lie in
+    /// (the counts it leaves are cleared by the next sort).
+    pub fn encode_bin(&self, enc: &mut wgpu::CommandEncoder) {
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("bin"),
             timestamp_writes: None,
         });
         pass.set_pipeline(&self.bin);
-        pass.set_bind_group(0, &self.bin_bind[s], &[]);
+        pass.set_bind_group(0, &self.bin_bind, &[]);
         pass.dispatch_workgroups(self.particle_groups.0, self.particle_groups.1, 1);
     }
 
-    /// Records the sort of state `from` into state 1 − `from`, in one pass (timed with
-    /// `timestamps` when given).
-    pub fn encode(
+    /// Records the sort: binning, counts, prefix sum, scatter and the sort within
+    /// keys in one pass, then each state array gathered into the new order (a pass
+    /// each) and copied back; every pass is timed with what `timestamps` gives.
+    pub fn encode<'q>(
         &self,
         enc: &mut wgpu::CommandEncoder,
-        from: usize,
-        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+        timestamps: &dyn Fn() -> Option<wgpu::ComputePassTimestampWrites<'q>>,
     ) {
         enc.clear_buffer(&self.key_start, 0, None);
-        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("bin and sort"),
-            timestamp_writes: timestamps,
-        });
         let (px, py) = self.particle_groups;
-        pass.set_pipeline(&self.bin);
-        pass.set_bind_group(0, &self.bin_bind[from], &[]);
-        pass.dispatch_workgroups(px, py, 1);
-        pass.set_pipeline(&self.scan_block);
-        for l in &self.levels {
-            pass.set_bind_group(0, &l.scan, &[]);
-            pass.dispatch_workgroups(l.groups.0, l.groups.1, 1);
-        }
-        pass.set_pipeline(&self.add_block);
-        for l in self.levels[..self.levels.len() - 1].iter().rev() {
-            pass.set_bind_group(0, &l.add, &[]);
-            pass.dispatch_workgroups(l.groups.0, l.groups.1, 1);
-        }
-        pass.set_pipeline(&self.scatter);
-        pass.set_bind_group(0, &self.scatter_bind, &[]);
-        pass.dispatch_workgroups(px, py, 1);
-        pass.set_pipeline(&self.sort_cells);
-        pass.set_bind_group(0, &self.sort_bind[from], &[]);
-        pass.dispatch_workgroups(self.key_groups.0, self.key_groups.1, 1);
-        let binds = &self.permute_bind[from];
-        pass.set_pipeline(&self.permute4);
-        for b in &binds[..4] {
-            pass.set_bind_group(0, b, &[]);
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("bin and sort"),
+                timestamp_writes: timestamps(),
+            });
+            pass.set_pipeline(&self.bin);
+            pass.set_bind_group(0, &self.bin_bind, &[]);
             pass.dispatch_workgroups(px, py, 1);
-        }
-        pass.set_pipeline(&self.permute1);
-        for b in &binds[4..] {
-            pass.set_bind_group(0, b, &[]);
+            pass.set_pipeline(&self.scan_block);
+            for l in &self.levels {
+                pass.set_bind_group(0, &l.scan, &[]);
+                pass.dispatch_workgroups(l.groups.0, l.groups.1, 1);
+            }
+            pass.set_pipeline(&self.add_block);
+            for l in self.levels[..self.levels.len() - 1].iter().rev() {
+                pass.set_bind_group(0, &l.add, &[]);
+                pass.dispatch_workgroups(l.groups.0, l.groups.1, 1);
+            }
+            pass.set_pipeline(&self.scatter);
+            pass.set_bind_group(0, &self.scatter_bind, &[]);
             pass.dispatch_workgroups(px, py, 1);
+            pass.set_pipeline(&self.sort_cells);
+            pass.set_bind_group(0, &self.sort_bind, &[]);
+            pass.dispatch_workgroups(self.key_groups.0, self.key_groups.1, 1);
+        }
+        for (k, (bind, array, bytes)) in self.permute_bind.iter().enumerate() {
+            {
+                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some("gather"),
+                    timestamp_writes: timestamps(),
+                });
+                pass.set_pipeline(if k < 4 {
+                    &self.permute4
+                } else {
+                    &self.permute1
+                });
+                pass.set_bind_group(0, bind, &[]);
+                pass.dispatch_workgroups(px, py, 1);
+            }
+            enc.copy_buffer_to_buffer(&self.gathered, 0, array, 0, *bytes);
         }
     }
 }
