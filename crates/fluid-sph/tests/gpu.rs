@@ -167,6 +167,20 @@ fn a_gpu_run_follows_the_cpu_run() {
     }
 }
 
+/// The L/20 dam-break slab at the origin, and moved 490 m along x with a wall particle
+/// left at the origin so that the neighbour grid spans the whole 500 m.
+fn slab_near_and_far() -> (DamBreak, Setup, Setup) {
+    let db = DamBreak::koshizuka_oka(20, Layout::Slab { layers: 1 });
+    let near = db.setup(db.scheme());
+    let mut far = near.clone();
+    for p in far.particles.pos.iter_mut() {
+        p[0] += 490.0;
+    }
+    far.particles
+        .push([0.0, 0.0, 0.0], 1000.0, 1.0, fluid_sph::Kind::Wall);
+    (db, near, far)
+}
+
 /// Precision on the paper's domain size: the dam-break slab moved 490 m along x, with
 /// a wall particle left at the origin so the neighbour grid spans the whole 500 m,
 /// gives on the GPU the rates the CPU gives for it at the origin, to f32
@@ -176,14 +190,7 @@ fn the_gpu_keeps_its_accuracy_500_m_from_the_origin() {
     if !adapter_present() {
         return;
     }
-    let db = DamBreak::koshizuka_oka(20, Layout::Slab { layers: 1 });
-    let near = db.setup(db.scheme());
-    let mut far = near.clone();
-    for p in far.particles.pos.iter_mut() {
-        p[0] += 490.0;
-    }
-    far.particles
-        .push([0.0, 0.0, 0.0], 1000.0, 1.0, fluid_sph::Kind::Wall);
+    let (_, near, far) = slab_near_and_far();
     let n = near.particles.len();
     let (ac, dc) = with_backend(&near, Backend::Cpu).evaluate_rates().unwrap();
     let (ag, dg) = pair_stage(&far).evaluate_rates().unwrap();
@@ -426,14 +433,7 @@ fn the_whole_step_keeps_its_accuracy_500_m_from_the_origin() {
     if !adapter_present() {
         return;
     }
-    let db = DamBreak::koshizuka_oka(20, Layout::Slab { layers: 1 });
-    let near = db.setup(db.scheme());
-    let mut far = near.clone();
-    for p in far.particles.pos.iter_mut() {
-        p[0] += 490.0;
-    }
-    far.particles
-        .push([0.0, 0.0, 0.0], 1000.0, 1.0, fluid_sph::Kind::Wall);
+    let (db, near, far) = slab_near_and_far();
     let mut cpu = with_backend(&near, Backend::Cpu);
     let mut gpu = with_backend(&far, Backend::Gpu);
     assert!(gpu.backend_name().contains("whole step"));

@@ -153,6 +153,21 @@ var<workgroup> wc: array<f32, 256>;
 
 const HUGE: f32 = 3.0e38;
 
+// the workgroup's largest f and smallest cv into wf[0] and wc[0] (every invocation
+// calls it: it holds barriers)
+fn reduce(lane: u32, f: f32, cv: f32) {
+    wf[lane] = f;
+    wc[lane] = cv;
+    workgroupBarrier();
+    for (var s = 128u; s > 0u; s >>= 1u) {
+        if lane < s {
+            wf[lane] = max(wf[lane], wf[lane + s]);
+            wc[lane] = min(wc[lane], wc[lane + s]);
+        }
+        workgroupBarrier();
+    }
+}
+
 @compute @workgroup_size(256)
 fn dt_partial(
     @builtin(local_invocation_id) lid: vec3<u32>,
@@ -169,16 +184,7 @@ fn dt_partial(
         f = sqrt(a.x * a.x + a.y * a.y + az * az);
         cv = K.h / (props[i].y + nu[i]);
     }
-    wf[lid.x] = f;
-    wc[lid.x] = cv;
-    workgroupBarrier();
-    for (var s = 128u; s > 0u; s >>= 1u) {
-        if lid.x < s {
-            wf[lid.x] = max(wf[lid.x], wf[lid.x + s]);
-            wc[lid.x] = min(wc[lid.x], wc[lid.x + s]);
-        }
-        workgroupBarrier();
-    }
+    reduce(lid.x, f, cv);
     if lid.x == 0u && group < K.groups {
         partials[group] = vec2<f32>(wf[0], wc[0]);
     }
@@ -193,16 +199,7 @@ fn dt_final(@builtin(local_invocation_id) lid: vec3<u32>) {
         f = max(f, p.x);
         cv = min(cv, p.y);
     }
-    wf[lid.x] = f;
-    wc[lid.x] = cv;
-    workgroupBarrier();
-    for (var s = 128u; s > 0u; s >>= 1u) {
-        if lid.x < s {
-            wf[lid.x] = max(wf[lid.x], wf[lid.x + s]);
-            wc[lid.x] = min(wc[lid.x], wc[lid.x + s]);
-        }
-        workgroupBarrier();
-    }
+    reduce(lid.x, f, cv);
     if lid.x != 0u || clock.frozen != 0u {
         return;
     }
