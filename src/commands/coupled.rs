@@ -241,6 +241,7 @@ pub fn check(case: &Case) -> Result<()> {
         println!("in vacuum: no fluid, no buoyancy");
         return Ok(());
     }
+    println!("{}", fluid_sph::gpu::resident::describe_gpu_form(&p.scheme));
     let mismatch = p.st.total_weight / p.buoyancy - 1.0;
     println!(
         "weight {:.5e} N, buoyancy at the draft {:.5e} N ({:+.2}%)",

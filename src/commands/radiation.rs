@@ -779,6 +779,10 @@ pub fn check(case: &Case) -> Result<()> {
             );
         }
     }
+    println!(
+        "{}",
+        fluid_sph::gpu::resident::describe_gpu_form(&rc.scheme)
+    );
     if problems.is_empty() {
         println!("the case is consistent");
         Ok(())

@@ -150,11 +150,7 @@ impl Simulation {
             d.validate(&format!("damping[{i}]"))?;
         }
         setup.body.validate()?;
-        let resident_gap = if setup.scheme.gpu_whole_step {
-            crate::gpu::resident::unsupported(&setup)
-        } else {
-            Some("fluid.gpu_whole_step = false")
-        };
+        let resident_gap = crate::gpu::resident::unsupported(&setup);
         let parts = setup.particles;
         // a body alone (a structure in vacuum) is allowed; walls alone are not
         if parts.count(Kind::Fluid) == 0 && parts.count(Kind::Body) == 0 {

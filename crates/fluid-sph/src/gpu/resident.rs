@@ -100,6 +100,16 @@ pub fn unsupported(setup: &Setup) -> Option<&'static str> {
         Some(why)
     } else if setup.particles.count(Kind::Fluid) == 0 {
         Some("no fluid")
+    } else {
+        scheme_gap(s)
+    }
+}
+
+/// What of the scheme keeps a case off the resident GPU step, or `None`: the terms that
+/// step does not have, or `fluid.gpu_whole_step = false`.
+pub fn scheme_gap(s: &SchemeSpec) -> Option<&'static str> {
+    if !s.gpu_whole_step {
+        Some("fluid.gpu_whole_step = false")
     } else if s.boundary != BoundaryModel::Dbc {
         Some("mDBC")
     } else if s.density_diffusion == DensityDiffusion::Antuono && s.delta > 0.0 {
@@ -108,6 +118,15 @@ pub fn unsupported(setup: &Setup) -> Option<&'static str> {
         Some("particle shifting")
     } else {
         None
+    }
+}
+
+/// A line for `check`: what the GPU backend would run of a case whose conditions and
+/// body the resident step takes (radiation and coupled runs).
+pub fn describe_gpu_form(s: &SchemeSpec) -> String {
+    match scheme_gap(s) {
+        None => "on the GPU backend the whole step runs on the GPU".into(),
+        Some(why) => format!("on the GPU backend only the pair terms run there, because of {why}"),
     }
 }
 
