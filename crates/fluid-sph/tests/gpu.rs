@@ -363,6 +363,15 @@ fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
         strength: 20.0,
     });
     whole_step_agrees(&slab, 150, "dam-break slab (periodic y), damping zone");
+    // every fluid particle crossing the periodic boundary: a uniform 1 m/s along y
+    // carries the fluid across the 7.3 mm slab within the run
+    let mut drift = db.setup(db.scheme());
+    for (v, k) in drift.particles.vel.iter_mut().zip(&drift.particles.kind) {
+        if k.is_fluid() {
+            v[1] = 1.0;
+        }
+    }
+    whole_step_agrees(&drift, 150, "dam-break slab drifting across its period");
     // (gravity ramped in over its first second, as the case does)
     let tank = HydrostaticTank::adami(0.1);
     let mut still = tank.setup(tank.scheme());
