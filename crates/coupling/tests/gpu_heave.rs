@@ -1,7 +1,7 @@
 //! A forced-heave radiation run on the GPU backend (the whole step resident there:
 //! body placement and force projection included) gives the same generalised force
 //! history as on the CPU (within 1 % of the dynamic force), on the coarse heaving
-//! rectangle of the built-in default case. With `HYDROELASTIC_REQUIRE_GPU` set (CI) a
+//! rectangle of the built-in default case (a periodic slab halved at midship). With `HYDROELASTIC_REQUIRE_GPU` set (CI) a
 //! missing adapter is a failure; without it the test says it was skipped.
 
 use coupling::{BoxHull, Job, RadiationRun, TankDesign};
@@ -57,7 +57,8 @@ fn forced_heave_forces_agree_between_backends() {
             .unwrap();
         let mut sim = Simulation::new(setup).unwrap();
         if backend == Backend::Gpu {
-            // the periodic slab, damping zones and moving body: all on the GPU
+            // the periodic slab, its midship symmetry plane, the damping zones and the
+            // moving body: all on the GPU
             assert!(
                 sim.backend_name().contains("whole step"),
                 "{}",
