@@ -1,11 +1,13 @@
-//! The whole step on the GPU for cases of fluid and fixed walls: the particle state
-//! lives in GPU buffers (positions as f32 offsets from their cell's corner plus the
-//! integer cell, so a 500 m tank keeps its accuracy; densities as ρ − ρ₀), each
-//! evaluation re-bins and sorts it ([`super::sort`]), the pair kernel of the pair stage
-//! ([`super::pairs`]) sums over it, and the time step, predictor, corrector and
-//! stability checks run there too ([`super::integrate`]). A batch of steps is one
-//! submission; only the time steps and the flags come back. The host copy is brought
-//! up to date by [`GpuResident::download`].
+//! The whole step on the GPU: the particle state lives in GPU buffers (positions as f32
+//! offsets from their cell's corner plus the integer cell, so a 500 m tank keeps its
+//! accuracy; densities as ρ − ρ₀), each evaluation re-bins and sorts it
+//! ([`super::sort`]), the pair kernel of the pair stage ([`super::pairs`]) sums over it,
+//! and the time step, predictor, corrector, damping zones, symmetry planes and stability
+//! checks run there too ([`super::integrate`]), as do the body's placement and force
+//! projection ([`super::body`]). Without a body a batch of steps is one submission and
+//! only the time steps and the flags come back; with one, each evaluation also returns
+//! the generalised forces. The host copy is brought up to date by
+//! [`GpuResident::download`]. Which cases it takes: [`unsupported`].
 
 use super::body::{BodyStage, StepArrays};
 use super::integrate::{Clock, Integrator, NONE, PairArrays, StepParams};
