@@ -167,26 +167,28 @@ fn a_gpu_run_follows_the_cpu_run() {
     }
 }
 
-/// The L/20 dam-break slab at the origin, and moved 490 m along x with a wall particle
-/// left at the origin so that the neighbour grid spans the whole 500 m.
+/// The L/20 dam-break slab at the origin, and moved 1490 m along x with a wall particle
+/// left at the origin so that the neighbour grid spans the whole 1.5 km (three times
+/// the paper's tank, and 8.6 million cell keys: the per-key kernels of the resident
+/// sort then need a two-dimensional dispatch, more than 65,535 workgroups of 64).
 fn slab_near_and_far() -> (DamBreak, Setup, Setup) {
     let db = DamBreak::koshizuka_oka(20, Layout::Slab { layers: 1 });
     let near = db.setup(db.scheme());
     let mut far = near.clone();
     for p in far.particles.pos.iter_mut() {
-        p[0] += 490.0;
+        p[0] += 1490.0;
     }
     far.particles
         .push([0.0, 0.0, 0.0], 1000.0, 1.0, fluid_sph::Kind::Wall);
     (db, near, far)
 }
 
-/// Precision on the paper's domain size: the dam-break slab moved 490 m along x, with
-/// a wall particle left at the origin so the neighbour grid spans the whole 500 m,
+/// Precision beyond the paper's domain size: the dam-break slab moved 1490 m along x,
+/// with a wall particle left at the origin so the neighbour grid spans the whole 1.5 km,
 /// gives on the GPU the rates the CPU gives for it at the origin, to f32
 /// round-off of a cell (both work on f32 offsets from each particle's cell corner).
 #[test]
-fn the_gpu_keeps_its_accuracy_500_m_from_the_origin() {
+fn the_gpu_keeps_its_accuracy_1500_m_from_the_origin() {
     if !adapter_present() {
         return;
     }
@@ -196,7 +198,7 @@ fn the_gpu_keeps_its_accuracy_500_m_from_the_origin() {
     let (ag, dg) = pair_stage(&far).evaluate_rates().unwrap();
     let (ea, ed) = relative_difference(&ac, &ag[..n], &dc, &dg[..n]);
     eprintln!(
-        "GPU at 490 m against the CPU at the origin: acceleration {ea:.2e}, dρ/dt {ed:.2e} (relative)"
+        "GPU at 1490 m against the CPU at the origin: acceleration {ea:.2e}, dρ/dt {ed:.2e} (relative)"
     );
     assert!(ea < 1e-4 && ed < 1e-4, "{ea:e}, {ed:e}");
 }
@@ -433,12 +435,12 @@ fn the_gpu_step_stops_on_a_particle_leaving_the_domain() {
 }
 
 /// Precision of the resident state on the paper's domain size: the dam-break slab run
-/// 490 m from the origin (a wall particle left at the origin makes the grid span the
-/// whole 500 m) follows, on the GPU, the CPU run of the same slab at the origin: the
+/// 1490 m from the origin (a wall particle left at the origin makes the grid span the
+/// whole 1.5 km) follows, on the GPU, the CPU run of the same slab at the origin: the
 /// positions are kept as f32 offsets from their cells, so the distance from the
 /// origin costs nothing.
 #[test]
-fn the_whole_step_keeps_its_accuracy_500_m_from_the_origin() {
+fn the_whole_step_keeps_its_accuracy_1500_m_from_the_origin() {
     if !adapter_present() {
         return;
     }
@@ -446,7 +448,7 @@ fn the_whole_step_keeps_its_accuracy_500_m_from_the_origin() {
     let mut cpu = with_backend(&near, Backend::Cpu);
     let mut gpu = with_backend(&far, Backend::Gpu);
     assert!(gpu.backend_name().contains("whole step"));
-    // (a grid of 2 million keys: slow on lavapipe)
+    // (a grid of 8.6 million keys: slow on lavapipe)
     let steps = 60;
     cpu.advance(steps, &mut AtRest(0)).unwrap();
     gpu.advance(steps, &mut AtRest(0)).unwrap();
@@ -460,12 +462,12 @@ fn the_whole_step_keeps_its_accuracy_500_m_from_the_origin() {
         let g = pg.pos[at[id as usize]];
         let c = pc.pos[i];
         let d =
-            ((g[0] - 490.0 - c[0]).powi(2) + (g[1] - c[1]).powi(2) + (g[2] - c[2]).powi(2)).sqrt();
+            ((g[0] - 1490.0 - c[0]).powi(2) + (g[1] - c[1]).powi(2) + (g[2] - c[2]).powi(2)).sqrt();
         worst = worst.max(d);
     }
     let dx = db.dx;
     eprintln!(
-        "GPU at 490 m against the CPU at the origin after {steps} steps (t = {:.4} s): largest position difference {:.2e} dx",
+        "GPU at 1490 m against the CPU at the origin after {steps} steps (t = {:.4} s): largest position difference {:.2e} dx",
         cpu.time(),
         worst / dx
     );
