@@ -3,14 +3,11 @@
 # which has no Rust toolchain and reaches no network: stripped release builds of the
 # `hydroelastic` binary and of the GPU test binary, the 171k bench particle file, and
 # Debian's Vulkan loader packages (the device's image may lack libvulkan). They go to
-# .gpu-bench/ and .gl/, both ignored through .git/info/exclude, about 30 MB together.
+# .gpu-bench/ and .gl/ (both in .gitignore), about 22 MB together.
 # Then, with the device tool: carry [".gpu-bench", ".gl"], command
 # "bash scripts/gpu-bench.sh", timeout_s about 540.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-for d in /.gpu-bench/ /.gl/; do
-  grep -qxF "$d" .git/info/exclude 2>/dev/null || echo "$d" >> .git/info/exclude
-done
 mkdir -p .gpu-bench .gl
 cargo build --release --bin hydroelastic
 cp target/release/hydroelastic .gpu-bench/hydroelastic
