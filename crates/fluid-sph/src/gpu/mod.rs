@@ -219,27 +219,16 @@ pub(crate) fn uniform_buffer<T: bytemuck::Pod>(
     b
 }
 
-/// Reads `bytes` bytes from the start of `src` back to the host (blocking).
-pub(crate) fn read_back(
+/// Maps the first `bytes` of `buffer` (a `MAP_READ` buffer whose copies into it have been
+/// submitted), waits, hands the bytes to `read` and unmaps.
+pub(crate) fn map_read<R>(
     ctx: &GpuContext,
-    src: &wgpu::Buffer,
+    buffer: &wgpu::Buffer,
     bytes: u64,
-) -> Result<Vec<u8>, SphError> {
+    read: impl FnOnce(&[u8]) -> R,
+) -> Result<R, SphError> {
     let fail = |e: String| SphError::Unstable(format!("GPU read-back: {e}"));
-    let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("read back"),
-        size: bytes.max(16),
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let mut enc = ctx
-        .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("read back"),
-        });
-    enc.copy_buffer_to_buffer(src, 0, &staging, 0, bytes);
-    ctx.queue.submit([enc.finish()]);
-    let slice = staging.slice(0..bytes);
+    let slice = buffer.slice(0..bytes);
     let (tx, rx) = std::sync::mpsc::channel();
     slice.map_async(wgpu::MapMode::Read, move |r| {
         let _ = tx.send(r);
@@ -250,12 +239,40 @@ pub(crate) fn read_back(
     rx.recv()
         .map_err(|e| fail(e.to_string()))?
         .map_err(|e| fail(e.to_string()))?;
-    let data = slice
-        .get_mapped_range()
-        .map_err(|e| fail(e.to_string()))?
-        .to_vec();
-    staging.unmap();
-    Ok(data)
+    let out = {
+        let data = slice.get_mapped_range().map_err(|e| fail(e.to_string()))?;
+        read(&data)
+    };
+    buffer.unmap();
+    Ok(out)
+}
+
+/// A buffer the host reads: copy destination, mappable.
+pub(crate) fn host_buffer(device: &wgpu::Device, label: &str, bytes: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: bytes.max(16),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
+/// Reads `bytes` bytes from the start of `src` back to the host (blocking), through a
+/// staging buffer made for the purpose (for occasional reads: outputs, checkpoints).
+pub(crate) fn read_back(
+    ctx: &GpuContext,
+    src: &wgpu::Buffer,
+    bytes: u64,
+) -> Result<Vec<u8>, SphError> {
+    let staging = host_buffer(&ctx.device, "read back", bytes);
+    let mut enc = ctx
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("read back"),
+        });
+    enc.copy_buffer_to_buffer(src, 0, &staging, 0, bytes);
+    ctx.queue.submit([enc.finish()]);
+    map_read(ctx, &staging, bytes, |d| d.to_vec())
 }
 
 /// (name, offset, scalar kind) of each field of a Rust struct, for [`check_block`].

@@ -2,7 +2,7 @@
 //! one invocation per entry and reads back the sums in view order, the same
 //! [`PairSums`] the CPU loop gives.
 
-use super::GpuContext;
+use super::{GpuContext, compile, host_buffer, map_read, storage_buffer};
 use crate::SphError;
 use crate::cpu::pairs::{PairConstants, PairSums};
 use crate::cpu::view::View;
@@ -152,43 +152,13 @@ impl std::fmt::Debug for GpuPairs {
     }
 }
 
-fn storage(
-    device: &wgpu::Device,
-    label: &str,
-    bytes: usize,
-    extra: wgpu::BufferUsages,
-) -> wgpu::Buffer {
-    device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some(label),
-        size: bytes.max(16) as u64,
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | extra,
-        mapped_at_creation: false,
-    })
-}
-
 impl GpuPairs {
     /// Compiles the stage on the context's device.
     pub fn new(ctx: GpuContext) -> Result<Self, SphError> {
         let device = &ctx.device;
-        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("pairs.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
-        });
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("pair terms"),
-            layout: None,
-            module: &module,
-            entry_point: Some("pair_terms"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(SphError::invalid(
-                "backend",
-                format!("GPU pair shader: {e}"),
-            ));
-        }
+        let pipeline = compile(device, "pairs.wgsl", SHADER, &["pair_terms"])?
+            .pop()
+            .expect("one entry point");
         let clock = ctx.timestamps.then(|| Clock {
             queries: device.create_query_set(&wgpu::QuerySetDescriptor {
                 label: Some("pair pass timestamps"),
@@ -280,16 +250,15 @@ impl GpuPairs {
         let e = entries.next_power_of_two().min(limit / 16).max(entries);
         let k = keys.next_power_of_two().min(limit / 4 - 1).max(keys);
         let d = &self.ctx.device;
-        let none = wgpu::BufferUsages::empty();
-        let posc = storage(d, "posc", e * 16, none);
-        let velr = storage(d, "velr", e * 16, none);
-        let props = storage(d, "props", e * 16, none);
-        let cells = storage(d, "cells", e * 16, none);
-        let key_start = storage(d, "key_start", (k + 1) * 4, none);
-        let out_acc = storage(d, "out_acc", e * 16, wgpu::BufferUsages::COPY_SRC);
-        let out_nu = storage(d, "out_nu", e * 4, wgpu::BufferUsages::COPY_SRC);
+        let posc = storage_buffer(d, "posc", (e * 16) as u64);
+        let velr = storage_buffer(d, "velr", (e * 16) as u64);
+        let props = storage_buffer(d, "props", (e * 16) as u64);
+        let cells = storage_buffer(d, "cells", (e * 16) as u64);
+        let key_start = storage_buffer(d, "key_start", ((k + 1) * 4) as u64);
+        let out_acc = storage_buffer(d, "out_acc", (e * 16) as u64);
+        let out_nu = storage_buffer(d, "out_nu", (e * 4) as u64);
         // a placeholder unless the density gradients are used
-        let grad = storage(d, "grad", if with_grad { e * 16 } else { 16 }, none);
+        let grad = storage_buffer(d, "grad", if with_grad { e as u64 * 16 } else { 16 });
         let uniform = d.create_buffer(&wgpu::BufferDescriptor {
             label: Some("pair params"),
             size: std::mem::size_of::<Params>() as u64,
@@ -316,12 +285,7 @@ impl GpuPairs {
         self.buffers = Some(Buffers {
             entries: e,
             keys: k,
-            read: d.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("read back"),
-                size: (e * 20) as u64 + CLOCK_BYTES,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
+            read: host_buffer(d, "read back", (e * 20) as u64 + CLOCK_BYTES),
             posc,
             velr,
             props,
@@ -433,24 +397,11 @@ impl GpuPairs {
         }
         let uploaded = std::time::Instant::now();
         queue.submit([enc.finish()]);
-        let slice = b.read.slice(0..read_bytes);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| SphError::Unstable(format!("GPU poll: {e}")))?;
-        rx.recv()
-            .map_err(|e| SphError::Unstable(format!("GPU read-back: {e}")))?
-            .map_err(|e| SphError::Unstable(format!("GPU read-back: {e}")))?;
-        {
-            let data = slice
-                .get_mapped_range()
-                .map_err(|e| SphError::Unstable(format!("GPU read-back: {e}")))?;
+        let (clock, kernel) = (&self.clock, &mut self.timings.kernel);
+        map_read(&self.ctx, &b.read, read_bytes, |data| {
             let acc: &[[f32; 4]] = bytemuck::cast_slice(&data[..acc_bytes as usize]);
             let nu: &[f32] = bytemuck::cast_slice(&data[acc_bytes as usize..stamps_at as usize]);
-            if let (Some(c), Some(k)) = (&self.clock, self.timings.kernel.as_mut()) {
+            if let (Some(c), Some(k)) = (clock, kernel.as_mut()) {
                 // 20 n bytes in, not necessarily 8-aligned
                 let t: [u64; 2] = bytemuck::pod_read_unaligned(&data[stamps_at as usize..]);
                 *k += t[1].saturating_sub(t[0]) as f64 * c.period * 1e-9;
@@ -463,8 +414,7 @@ impl GpuPairs {
                     nu: nu[i],
                 };
             }
-        }
-        b.read.unmap();
+        })?;
         self.timings.evaluations += 1;
         self.timings.upload += (uploaded - started).as_secs_f64();
         self.timings.compute += uploaded.elapsed().as_secs_f64();

@@ -13,7 +13,7 @@ use super::body::{BodyStage, StepArrays};
 use super::integrate::{Clock, Integrator, NONE, PairArrays, StepParams};
 use super::pairs::{GpuPairs, Params, WORKGROUP};
 use super::sort::{Sorter, StateBuffers};
-use super::{bind, read_back, storage_buffer, uniform_buffer, workgroups};
+use super::{bind, host_buffer, map_read, read_back, storage_buffer, uniform_buffer, workgroups};
 use crate::SphError;
 use crate::body::{BodyDriver, Kinematics, LinearBody};
 use crate::cpu::pairs::PairConstants;
@@ -464,7 +464,8 @@ impl GpuResident {
             used: std::cell::Cell::new(0),
             stages: std::cell::RefCell::new(Vec::new()),
         });
-        let report = storage_buffer(
+        // copied into directly and mapped: no staging buffer per step
+        let report = host_buffer(
             d,
             "report",
             CLOCK + 16 + (BATCH + outputs) as u64 * 4 + MAX_QUERIES as u64 * 8,
@@ -693,7 +694,7 @@ impl GpuResident {
             bytes += used as u64 * 8;
         }
         ctx.queue.submit([enc.finish()]);
-        let data = read_back(ctx, &self.report, bytes)?;
+        let data = map_read(ctx, &self.report, bytes, |d| d.to_vec())?;
         if let Some(c) = &self.stage_clock {
             let stages = std::mem::take(&mut *c.stages.borrow_mut());
             c.used.set(0);
