@@ -10,8 +10,9 @@ use crate::SphError;
 use crate::body::{Kinematics, LinearBody};
 use crate::particles::Particles;
 
-/// The WGSL source of the stage.
-pub const SHADER: &str = include_str!("body.wgsl");
+/// The WGSL source of the stage, after the clock it shares with the other resident
+/// stages.
+pub const SHADER: &str = concat!(include_str!("clock.wgsl"), include_str!("body.wgsl"));
 
 /// Invocations per workgroup of the per-particle kernels.
 const WORKGROUP: u32 = 64;

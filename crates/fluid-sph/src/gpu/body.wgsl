@@ -23,14 +23,7 @@ struct Kin {
     qdot: array<vec4<f32>, 4>,
 }
 
-struct Clock {
-    dt: f32,
-    step: u32,
-    in_batch: u32,
-    frozen: u32,
-}
-
-const NONE: u32 = 0xffffffffu;
+// `Clock` and `NONE`: clock.wgsl, prepended (body.rs).
 
 @group(0) @binding(0) var<uniform> B: BodyParams;
 @group(0) @binding(1) var<uniform> kin: Kin;

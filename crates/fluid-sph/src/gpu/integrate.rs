@@ -7,8 +7,9 @@ use super::sort::StateBuffers;
 use super::{GpuContext, bind, compile, storage_buffer, uniform_buffer, workgroups};
 use crate::SphError;
 
-/// The WGSL source of the stage.
-pub const SHADER: &str = include_str!("integrate.wgsl");
+/// The WGSL source of the stage, after the clock it shares with the other resident
+/// stages.
+pub const SHADER: &str = concat!(include_str!("clock.wgsl"), include_str!("integrate.wgsl"));
 
 /// Invocations per workgroup of the per-particle kernels.
 const WORKGROUP: u32 = 64;

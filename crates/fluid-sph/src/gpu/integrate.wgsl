@@ -51,19 +51,7 @@ struct StepParams {
     ramp: f32,
 }
 
-// time as an unevaluated f32 sum t_hi + t_lo (two-sum), gravity at t and t + dt/2
-struct Clock {
-    dt: f32,
-    step: u32,
-    in_batch: u32,
-    frozen: u32,
-    t_hi: f32,
-    t_lo: f32,
-    g0: f32,
-    g1: f32,
-}
-
-const NONE: u32 = 0xffffffffu;
+// `Clock` and `NONE`: clock.wgsl, prepended (integrate.rs).
 
 @group(0) @binding(0) var<uniform> K: StepParams;
 @group(0) @binding(1) var<storage, read_write> clock: Clock;
