@@ -290,25 +290,35 @@ impl Simulation {
             left -= batch.dts.len() as u64;
             self.gpu_stepped();
             if let Some(s) = batch.flagged_step {
-                self.sync_host()?;
-                if batch.time_step_collapsed {
-                    return Err(SphError::Unstable(format!(
-                        "time step collapsed below {:e} s at step {s}, t = {:.6} s (on the GPU)",
-                        self.dt_floor, self.time
-                    )));
-                }
-                // the host check names the particle, on the state the GPU froze at
-                self.check_stability()?;
-                return Err(SphError::Unstable(format!(
-                    "at step {s}, t = {:.6} s: a particle failed the GPU's checks (non-finite value, density band or domain)",
-                    self.time
-                )));
+                return Err(self.gpu_failure(s, batch.time_step_collapsed));
             }
             if batch.dts.is_empty() {
                 break;
             }
         }
         Ok(())
+    }
+
+    /// The error for a resident GPU run that flagged step `flagged` and froze there
+    /// (`time` and `step` already counting the steps it took): the time step collapsed,
+    /// or the host's check, on the state read back, names the particle.
+    fn gpu_failure(&mut self, flagged: u64, time_step_collapsed: bool) -> SphError {
+        if let Err(e) = self.sync_host() {
+            return e;
+        }
+        if time_step_collapsed {
+            return SphError::Unstable(format!(
+                "time step collapsed below {:e} s at step {flagged}, t = {:.6} s (on the GPU)",
+                self.dt_floor, self.time
+            ));
+        }
+        match self.check_stability() {
+            Err(e) => e,
+            Ok(()) => SphError::Unstable(format!(
+                "at step {flagged}, t = {:.6} s: a particle failed the GPU's checks (non-finite value, density band or domain)",
+                self.time
+            )),
+        }
     }
 
     /// One step on the resident GPU path with a body: the driver gets the generalised
@@ -320,19 +330,12 @@ impl Simulation {
         let s = r.run_body_step(self.step, t, g, driver)?;
         self.gpu_stepped();
         if let Some(flagged) = s.flagged_step {
-            self.sync_host()?;
-            if s.time_step_collapsed {
-                return Err(SphError::Unstable(format!(
-                    "time step collapsed below {:e} s at step {flagged}, t = {t:.6} s (on the GPU)",
-                    self.dt_floor
-                )));
+            if !s.time_step_collapsed {
+                // the flagged step was taken
+                self.time = t + s.dt;
+                self.step += 1;
             }
-            self.time = t + s.dt;
-            self.step += 1;
-            self.check_stability()?;
-            return Err(SphError::Unstable(format!(
-                "at step {flagged}, t = {t:.6} s: a particle failed the GPU's checks (non-finite value, density band or domain)"
-            )));
+            return Err(self.gpu_failure(flagged, s.time_step_collapsed));
         }
         self.time = t + s.dt;
         self.step += 1;
