@@ -68,6 +68,9 @@ fn d_cfl() -> f64 {
 fn d_band() -> [f64; 2] {
     [0.7, 1.3]
 }
+fn d_speed_limit() -> f64 {
+    1.0
+}
 fn d_true() -> bool {
     true
 }
@@ -126,9 +129,16 @@ pub struct SchemeSpec {
     /// Gravity ramped in over this time (s) as ½(sin(π(t/T − ½)) + 1) (Adami et al. 2012).
     #[serde(default)]
     pub gravity_ramp: Option<f64>,
-    /// Fluid density outside [low, high] × ρ₀ stops the run as unstable [0.7, 1.3].
+    /// Density outside [low, high] × ρ₀ stops the run as unstable [0.7, 1.3]: fluid,
+    /// wall and body particles alike (a boundary particle's density is its pressure on
+    /// the fluid, and mDBC extrapolates it from the fluid, so a runaway shows there too).
     #[serde(default = "d_band")]
     pub density_band: [f64; 2],
+    /// A fluid particle faster than this multiple of the speed of sound c₀ stops the
+    /// run as unstable [1]: weak compressibility needs speeds of about c₀/10, so one at
+    /// c₀ is a blow-up even while densities are still in their band.
+    #[serde(default = "d_speed_limit")]
+    pub speed_limit: f64,
     /// Boundary particles' density is not allowed below ρ₀ (as DualSPHysics does), so
     /// walls never pull fluid towards them [true].
     #[serde(default = "d_true")]
@@ -174,6 +184,7 @@ impl SchemeSpec {
             fixed_dt: None,
             gravity_ramp: None,
             density_band: d_band(),
+            speed_limit: d_speed_limit(),
             boundary_density_floor: true,
             cells_per_support: d_cells(),
             boundary: BoundaryModel::default(),
@@ -271,6 +282,15 @@ impl SchemeSpec {
             return Err(SphError::invalid(
                 "fluid.density_band",
                 format!("must be [low, high] with 0 < low < 1 < high (got [{lo}, {hi}])"),
+            ));
+        }
+        if !(self.speed_limit > 0.0 && self.speed_limit.is_finite()) {
+            return Err(SphError::invalid(
+                "fluid.speed_limit",
+                format!(
+                    "must be a positive multiple of c0 (got {})",
+                    self.speed_limit
+                ),
             ));
         }
         if !(1..=2).contains(&self.cells_per_support) {

@@ -315,7 +315,7 @@ impl Simulation {
         match self.check_stability() {
             Err(e) => e,
             Ok(()) => SphError::Unstable(format!(
-                "at step {flagged}, t = {:.6} s: a particle failed the GPU's checks (non-finite value, density band or domain)",
+                "at step {flagged}, t = {:.6} s: a particle failed the GPU's checks (non-finite value, density band, domain or speed)",
                 self.time
             )),
         }
@@ -756,41 +756,46 @@ impl Simulation {
     fn check_stability(&self) -> Result<(), SphError> {
         let [lo, hi] = self.scheme.density_band;
         let rho0 = self.constants.eos.rho0;
+        let limit = self.scheme.speed_limit;
+        let max_speed = limit * self.constants.eos.c0;
         let parts = &self.parts;
         let domain = self.domain;
-        let bad = (0..parts.len()).into_par_iter().find_first(|&i| {
-            let finite = parts.pos[i]
-                .iter()
-                .chain(&parts.vel[i])
-                .all(|x| x.is_finite())
-                && parts.rho[i].is_finite();
-            if !finite {
-                return true;
+        let why = |i: usize| -> Option<String> {
+            let (p, v, rho) = (&parts.pos[i], &parts.vel[i], parts.rho[i]);
+            if !(p.iter().chain(v).all(|x| x.is_finite()) && rho.is_finite()) {
+                return Some("has non-finite values".to_string());
             }
-            parts.kind[i] == Kind::Fluid
-                && (parts.rho[i] < lo * rho0
-                    || parts.rho[i] > hi * rho0
-                    || !domain.contains(&parts.pos[i]))
-        });
-        if let Some(i) = bad {
-            let p = parts.pos[i];
-            let v = parts.vel[i];
-            let why = if !(p.iter().chain(&v).all(|x| x.is_finite()) && parts.rho[i].is_finite()) {
-                "has non-finite values".to_string()
-            } else if !domain.contains(&p) {
-                format!(
+            if rho < lo * rho0 || rho > hi * rho0 {
+                return Some(format!(
+                    "has density {rho:.2} kg/m³, outside the band [{:.1}, {:.1}] (fluid.density_band)",
+                    lo * rho0,
+                    hi * rho0
+                ));
+            }
+            if parts.kind[i] != Kind::Fluid {
+                return None;
+            }
+            if !domain.contains(p) {
+                return Some(format!(
                     "left the domain [{:?} – {:?}]",
                     domain.lo.map(|x| (x * 1e3).round() / 1e3),
                     domain.hi.map(|x| (x * 1e3).round() / 1e3)
-                )
-            } else {
+                ));
+            }
+            let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            (speed > max_speed).then(|| {
                 format!(
-                    "has density {:.2} kg/m³, outside the band [{:.1}, {:.1}] (fluid.density_band)",
-                    parts.rho[i],
-                    lo * rho0,
-                    hi * rho0
+                    "moves at {speed:.2} m/s, faster than {max_speed:.2} m/s ({limit} c0, fluid.speed_limit)"
                 )
-            };
+            })
+        };
+        let bad = (0..parts.len())
+            .into_par_iter()
+            .find_first(|&i| why(i).is_some());
+        if let Some(i) = bad {
+            let p = parts.pos[i];
+            let v = parts.vel[i];
+            let why = why(i).unwrap_or_default();
             return Err(SphError::Unstable(format!(
                 "at step {}, t = {:.6} s: {:?} particle {} at ({:.4}, {:.4}, {:.4}) m, velocity ({:.3}, {:.3}, {:.3}) m/s, {why}",
                 self.step,

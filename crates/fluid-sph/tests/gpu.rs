@@ -434,6 +434,73 @@ fn the_gpu_step_stops_on_a_particle_leaving_the_domain() {
     }
 }
 
+/// The dam-break column with one interior fluid particle thrown at three times the
+/// speed of sound, and one wall particle compressed to 1.5 ρ₀: each stops the first
+/// step on the CPU and on the GPU (where there is an adapter) with the host's message
+/// naming the particle, although the fluid's densities are all still in their band —
+/// the blow-up of an mDBC run that the earlier checks let through looked like this.
+#[test]
+fn a_supersonic_particle_or_a_runaway_wall_density_stops_the_run() {
+    let gpu = adapter_present();
+    let db = DamBreak::koshizuka_oka(
+        6,
+        Layout::ThreeD {
+            width: 0.0973,
+            half: false,
+        },
+    );
+    let base = db.setup(db.scheme());
+    let c0 = base.scheme.speed_of_sound(base.water_depth);
+    let parts = &base.particles;
+    let centre = [0.5 * db.dx * 6.0, 0.05, 0.15];
+    let nearest = |kind: fluid_sph::Kind| {
+        (0..parts.len())
+            .filter(|&i| parts.kind[i] == kind)
+            .min_by(|&a, &b| {
+                let d = |i: usize| {
+                    (0..3)
+                        .map(|k| (parts.pos[i][k] - centre[k]).powi(2))
+                        .sum::<f64>()
+                };
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap()
+    };
+    let mut fast = base.clone();
+    fast.particles.vel[nearest(fluid_sph::Kind::Fluid)] = [3.0 * c0, 0.0, 0.0];
+    let mut dense = base.clone();
+    let rho0 = dense.scheme.density;
+    dense.particles.rho[nearest(fluid_sph::Kind::Wall)] = 1.5 * rho0;
+    let backends: &[Backend] = if gpu {
+        &[Backend::Cpu, Backend::Gpu]
+    } else {
+        &[Backend::Cpu]
+    };
+    for &backend in backends {
+        let mut sim = with_backend(&fast, backend);
+        let err = sim.advance(5, &mut AtRest(0)).unwrap_err().to_string();
+        eprintln!("{backend:?}: {err}");
+        assert!(
+            err.contains("at step 1,")
+                && err.contains("Fluid particle")
+                && err.contains("fluid.speed_limit"),
+            "{err}"
+        );
+        let mut sim = with_backend(&dense, backend);
+        let err = sim.advance(5, &mut AtRest(0)).unwrap_err().to_string();
+        eprintln!("{backend:?}: {err}");
+        assert!(
+            err.contains("at step 1,")
+                && err.contains("Wall particle")
+                && err.contains("fluid.density_band"),
+            "{err}"
+        );
+    }
+    // Neither check fires on the column as it is.
+    let mut sim = with_backend(&base, Backend::Cpu);
+    sim.advance(5, &mut AtRest(0)).unwrap();
+}
+
 /// Precision of the resident state on the paper's domain size: the dam-break slab run
 /// 1490 m from the origin (a wall particle left at the origin makes the grid span the
 /// whole 1.5 km) follows, on the GPU, the CPU run of the same slab at the origin: the

@@ -10,8 +10,8 @@
 //   ρ^{n+1} = ρ^n + dt Dρ^{n+½};
 // - `boundaries`: damping zones (v ← v·exp(−σ ξ² dt), damping.rs), then reflection at
 //   the symmetry planes (the periodic wrap happens in the next binning);
-// - `check`: non-finite values, density outside the band, fluid outside the domain
-//   flag the step and the particle;
+// - `check`: non-finite values and density outside the band (every particle), fluid
+//   outside the domain or faster than the speed limit flag the step and the particle;
 // - `advance`: step count and time, gravity at the new time, and the freeze once
 //   something was flagged;
 // - `gravity_now` / `gravity_half`: the gravity ratio the next evaluation's Fourtakas
@@ -49,6 +49,8 @@ struct StepParams {
     zones: u32,
     // the gravity ramp's duration, 0 without
     ramp: f32,
+    // the square of the fastest fluid speed allowed
+    max_speed2: f32,
 }
 
 // `Clock` and `NONE`: clock.wgsl, prepended (integrate.rs).
@@ -317,13 +319,16 @@ fn check(@builtin(global_invocation_id) gid: vec3<u32>) {
     let v = vel[i];
     var bad = !(finite(p.x) && finite(p.y) && finite(p.z) && finite(v.x) && finite(v.y)
         && finite(v.z) && finite(v.w));
+    if !bad {
+        bad = v.w < K.band_lo || v.w > K.band_hi;
+    }
     if c.w == 0 && !bad {
         let x = absolute(c, p);
         var outside = x.x < 0.0 || x.z < 0.0 || x.x > K.ext_x || x.z > K.ext_z;
         if K.periodic_y == 0u {
             outside = outside || x.y < 0.0 || x.y > K.ext_y;
         }
-        bad = v.w < K.band_lo || v.w > K.band_hi || outside;
+        bad = outside || dot(v.xyz, v.xyz) > K.max_speed2;
     }
     if bad {
         atomicMin(&flags[0], clock.step);

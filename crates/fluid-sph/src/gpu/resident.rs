@@ -405,6 +405,7 @@ impl GpuResident {
             periodic_y: grid.periodic_y as u32,
             mirror: grid.mirror,
             ramp: scheme.gravity_ramp.unwrap_or(0.0) as f32,
+            max_speed2: (scheme.speed_limit * eos.c0).powi(2).min(3.0e38) as f32,
             ..Default::default()
         };
         let zones: Vec<[f32; 4]> = damping
