@@ -2,7 +2,8 @@
 """Potential-flow heave added mass and damping per metre of a 2-D section, for the
 `[reference]` CSV of a section case.
 
-The section (a box B x T, or a circle of diameter B centred on the waterline) is
+The section (a box B x T, a circle of diameter B centred on the waterline, or a circle
+submerged with its keel at depth T > B) is
 modelled as a long strip (default 40 m) with Capytaine's 3-D panel method in infinite
 depth, with an irregular-frequency lid; the end effects of the strip are a few per cent
 (the box at B = 2 m, T = 1 m gives the 2-D table of shared/reference/README.md section 4
@@ -10,6 +11,7 @@ to within 3 % in a' and 5 % in b'). Prints the coefficients.csv columns.
 
     pip install capytaine
     python3 scripts/bem_section.py --shape circle --breadth 2 --omega 1.8793 2.5057 3.1321
+    python3 scripts/bem_section.py --shape circle --breadth 2 --draft 4 --omega 2.5057
 """
 import argparse
 import sys
@@ -21,7 +23,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--shape", choices=["box", "circle"], required=True)
     ap.add_argument("--breadth", type=float, required=True, help="B (m); a circle's diameter")
-    ap.add_argument("--draft", type=float, help="T (m) of a box [B/2]")
+    ap.add_argument("--draft", type=float,
+                    help="T (m) of a box, or a circle's keel depth: B/2 or more than B [B/2]")
     ap.add_argument("--length", type=float, default=40.0, help="strip length (m) [40]")
     ap.add_argument("--panel", type=float, default=0.25, help="panel size (m) [0.25]")
     ap.add_argument("--rho", type=float, default=1000.0)
@@ -33,8 +36,10 @@ def main():
                    ("--panel", a.panel)] + [("--omega", w) for w in a.omega]:
         if not v > 0:
             sys.exit(f"{key} must be positive, got {v}")
-    if a.shape == "circle" and a.draft is not None and abs(a.draft - 0.5 * a.breadth) > 1e-9:
-        sys.exit("--draft: a circle is centred on the waterline, its draft is B/2")
+    submerged = a.shape == "circle" and draft > 0.5 * a.breadth + 1e-9
+    if submerged and draft <= a.breadth:
+        sys.exit("--draft: a circle is centred on the waterline (draft B/2) or submerged "
+                 f"(draft above B = {a.breadth}), got {draft}")
 
     import capytaine as cpt
 
@@ -46,16 +51,20 @@ def main():
     else:
         r = 0.5 * a.breadth
         mesh = cpt.mesh_horizontal_cylinder(
-            length=a.length, radius=r, center=(0.0, 0.0, 0.0),
-            resolution=(n(r), n(np.pi * 2 * r), n(a.length))).immersed_part()
-    lid = mesh.generate_lid(z=-0.01 * draft)
+            length=a.length, radius=r, center=(0.0, 0.0, r - draft),
+            resolution=(n(r), n(np.pi * 2 * r), n(a.length)))
+        if not submerged:
+            mesh = mesh.immersed_part()
+    # a submerged body has no irregular frequencies, so no lid
+    lid = None if submerged else mesh.generate_lid(z=-0.01 * draft)
     body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(only=["Heave"]), lid_mesh=lid)
     solver = cpt.BEMSolver()
     what = f"box B = {a.breadth} m, T = {draft} m" if a.shape == "box" else \
+        f"circle of diameter {a.breadth} m submerged, keel {draft} m deep" if submerged else \
         f"circle of diameter {a.breadth} m centred on the waterline"
     print(f"# Heave of a 2-D section ({what}), per metre of length, deep water, rho = {a.rho}, "
           f"g = {a.g}: Capytaine {cpt.__version__}, a {a.length} m strip of {mesh.nb_faces} "
-          f"panels of about {a.panel} m with an irregular-frequency lid.")
+          f"panels of about {a.panel} m" + ("." if submerged else " with an irregular-frequency lid."))
     print("# written by scripts/bem_section.py")
     print("mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread")
     for w in a.omega:

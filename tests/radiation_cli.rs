@@ -103,16 +103,31 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
 
 /// The circular section's case passes `check`, which lays out its rings and counts them.
 #[test]
-fn check_accepts_the_circular_section_case() {
+fn check_accepts_the_circular_section_cases() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let s = ok(&bin()
-        .arg("check")
-        .arg(root.join("cases/heave-circle.toml"))
-        .output()
-        .unwrap());
+    for case in ["heave-circle.toml", "heave-circle-submerged.toml"] {
+        let s = ok(&bin()
+            .arg("check")
+            .arg(root.join("cases").join(case))
+            .output()
+            .unwrap());
+        assert!(
+            s.contains("heave-w2.5057") && s.contains("consistent"),
+            "{case}: {s}"
+        );
+    }
+    // a submerged circle's amplitude is bounded by the water over its top (2 m here)
+    let base = std::fs::read_to_string(root.join("cases/heave-circle-submerged.toml")).unwrap();
+    let dir = temp_dir("check-submerged");
+    let case = dir.join("deep.toml");
+    std::fs::write(&case, base.replace("amplitude = 0.1", "amplitude = 2.5")).unwrap();
+    let out = bin().arg("check").arg(&case).output().unwrap();
+    let e = String::from_utf8_lossy(&out.stderr);
     assert!(
-        s.contains("heave-w2.5057") && s.contains("consistent"),
-        "{s}"
+        !out.status.success()
+            && e.contains("radiation.amplitude")
+            && e.contains("water over the submerged section's top"),
+        "{e}"
     );
 }
 

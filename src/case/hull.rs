@@ -15,8 +15,9 @@ pub struct HullSpec {
     pub depth: f64,
     /// Draft T (m).
     pub draft: f64,
-    /// Cross-section of a 2-D section run: "box" or "circle" (diameter B, centred on
-    /// the waterline, so T = B/2) ["box"].
+    /// Cross-section of a 2-D section run: "box" or "circle" (diameter B, keel at depth
+    /// T: centred on the waterline with T = B/2, or submerged with T ≥ B + 2 dx, when
+    /// the deck check does not apply) ["box"].
     #[serde(default)]
     pub section: coupling::SectionShape,
 }
@@ -34,7 +35,9 @@ impl HullSpec {
                 bail!("{key} must be a positive length in metres (got {v})");
             }
         }
-        if self.draft >= self.depth {
+        let submerged_circle =
+            self.section == coupling::SectionShape::Circle && self.draft > 0.5 * self.breadth;
+        if self.draft >= self.depth && !submerged_circle {
             bail!(
                 "hull.draft ({}) must be less than hull.depth ({}): the deck would be under water",
                 self.draft,

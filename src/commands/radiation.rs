@@ -744,14 +744,25 @@ pub fn check(case: &Case) -> Result<()> {
             })
             .unwrap_or(1.0)
             * job.amplitude;
-        let freeboard = rc.hull.depth - rc.hull.draft;
-        if max_disp >= freeboard.min(rc.hull.draft) {
+        // the room the motion has: freeboard and draft, or for a submerged circle the
+        // water over its top
+        let room = if rc.hull.is_submerged() {
+            rc.hull.draft - rc.hull.breadth
+        } else {
+            (rc.hull.depth - rc.hull.draft).min(rc.hull.draft)
+        };
+        if max_disp >= room {
             problems.push(format!(
-                "{}: amplitude {} gives {:.3} m of displacement, more than the freeboard or draft ({:.3} m) (radiation.amplitude)",
+                "{}: amplitude {} gives {:.3} m of displacement, more than the {} ({:.3} m) (radiation.amplitude)",
                 job.folder(),
                 job.amplitude,
                 max_disp,
-                freeboard.min(rc.hull.draft)
+                if rc.hull.is_submerged() {
+                    "water over the submerged section's top"
+                } else {
+                    "freeboard or draft"
+                },
+                room
             ));
         }
         if run.steady.1 - run.steady.0 < job.period() {

@@ -47,9 +47,19 @@ pub enum SectionShape {
     /// A rectangle B × D at draft T.
     #[default]
     Box,
-    /// A circle of diameter B centred on the waterline (T = B/2): the half-immersed
-    /// circular cylinder of Ursell (1949), a hull without corners.
+    /// A circle of diameter B whose keel is at depth T: centred on the waterline when
+    /// T = B/2 (the half-immersed circular cylinder of Ursell, 1949, a hull without
+    /// corners), or fully submerged when T ≥ B + 2 dx (a body whose radiated waves are
+    /// weak, so its damping shows the scheme's own dissipation round a moving body).
     Circle,
+}
+
+impl BoxHull {
+    /// A circular section whose top is below the still water (its draft, the depth of
+    /// its keel, exceeds its radius).
+    pub fn is_submerged(&self) -> bool {
+        self.section == SectionShape::Circle && self.draft > 0.5 * self.breadth * (1.0 + 1e-9)
+    }
 }
 
 fn d_wave() -> f64 {
@@ -161,8 +171,9 @@ pub struct TankLayout {
     pub layers: usize,
     /// Damping strength.
     pub damping_strength: Option<f64>,
-    /// Cross-section of the hull: a circle is centred at x = 0 on the free surface,
-    /// its radius the hull box's half breadth `hull_hi[0]` (2-D sections only).
+    /// Cross-section of the hull: a circle is centred at x = 0, its keel at the hull
+    /// origin's z and its radius the hull box's half breadth `hull_hi[0]` (2-D sections
+    /// only); centred on the free surface or submerged.
     pub section: SectionShape,
 }
 
@@ -193,7 +204,13 @@ impl Vertical {
         let zone = |metres: Option<f64>, wavelengths: f64| {
             snap(metres.unwrap_or(wavelengths * lambda), dx)
         };
-        let freeboard = snap(hull.depth - hull.draft, dx);
+        // a submerged circle has no freeboard: its tank walls stand B/2 above the water
+        // unless the case says otherwise
+        let freeboard = if hull.is_submerged() {
+            snap(0.5 * hull.breadth, dx)
+        } else {
+            snap(hull.depth - hull.draft, dx)
+        };
         Ok(Self {
             depth,
             draft,
@@ -264,12 +281,14 @@ impl TankLayout {
         let v = Vertical::of(hull, design, omega, gravity, dx)?;
         let half_b = snap(0.5 * hull.breadth, dx);
         if hull.section == SectionShape::Circle {
-            if (hull.draft - 0.5 * hull.breadth).abs() > 1e-9 * hull.breadth {
+            let half_immersed = (hull.draft - 0.5 * hull.breadth).abs() <= 1e-9 * hull.breadth;
+            if !half_immersed && hull.draft < hull.breadth + 2.0 * dx - 1e-9 {
                 return Err(CouplingError::invalid(
                     "hull.draft",
                     format!(
-                        "a circular section is centred on the waterline: its draft must be half its breadth ({} m, got {} m)",
+                        "a circular section is either centred on the waterline, its draft (keel depth) half its breadth ({} m), or submerged with its top at least 2 dx under the water, a draft of at least {} m (got {} m)",
                         0.5 * hull.breadth,
+                        hull.breadth + 2.0 * dx,
                         hull.draft
                     ),
                 ));
@@ -296,7 +315,15 @@ impl TankLayout {
             tank_lo: [0.0, 0.0, 0.0],
             tank_hi: [half_b + v.wave + v.damp, width, v.depth + v.wall],
             hull_lo: [0.0, 0.0, keel],
-            hull_hi: [half_b, width, keel + v.draft + v.freeboard],
+            hull_hi: [
+                half_b,
+                width,
+                if hull.is_submerged() {
+                    keel + 2.0 * half_b
+                } else {
+                    keel + v.draft + v.freeboard
+                },
+            ],
             hull_origin: [0.0, 0.0, keel],
             half: false,
             mirror_x: true,
@@ -312,11 +339,24 @@ impl TankLayout {
     /// particles make it: the whole hull's for a barge (halved or not), and per metre
     /// of length for the 2-D section (a slab whose x = 0 is the midship mirror).
     pub fn waterplane(&self) -> (f64, f64) {
-        if self.slab.is_some() {
+        if self.is_submerged_circle() {
+            (1.0, 0.0)
+        } else if self.slab.is_some() {
             (1.0, 2.0 * self.hull_hi[0])
         } else {
             (self.hull_hi[0] - self.hull_lo[0], 2.0 * self.hull_hi[1])
         }
+    }
+
+    /// The circular section lies wholly below the still water (its top under z = depth).
+    pub fn is_submerged_circle(&self) -> bool {
+        self.section == SectionShape::Circle
+            && self.circle_centre_z() + self.hull_hi[0] < self.depth
+    }
+
+    /// Height of the circular section's centre in the tank frame: keel + R.
+    fn circle_centre_z(&self) -> f64 {
+        self.hull_origin[2] + self.hull_hi[0]
     }
 
     /// Fluid, wall and body particle counts without building them (for `check`).
@@ -382,7 +422,7 @@ impl TankLayout {
     fn circle_particles(&self) -> SectionParticles {
         let dx = self.dx;
         let r_hull = self.hull_hi[0];
-        let (xc, zc) = (0.0, self.depth);
+        let (xc, zc) = (0.0, self.circle_centre_z());
         let water_hi = [self.tank_hi[0], self.tank_hi[1], self.depth];
         let fluid: Vec<[f64; 3]> = lattice(self.tank_lo, water_hi, dx)
             .into_iter()

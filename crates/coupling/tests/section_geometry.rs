@@ -1,7 +1,7 @@
 //! The circular section's particles: rings of body particles at R − (k + ½) dx with
 //! mDBC ghost nodes mirrored radially across R, no fluid inside the circle, and the
-//! counts `check` prints equal to the particles built; a circle needs T = B/2 and a
-//! 2-D section run.
+//! counts `check` prints equal to the particles built, centred on the waterline or
+//! submerged; a circle needs T = B/2 or T ≥ B + 2 dx and a 2-D section run.
 
 use coupling::{BoxHull, SectionShape, TankDesign, TankLayout};
 use fluid_sph::{Kind, SchemeSpec};
@@ -24,11 +24,13 @@ fn design() -> TankDesign {
     }
 }
 
-#[test]
-fn a_circular_section_is_rings_of_body_particles_with_radial_ghosts() {
+/// Builds the circle of keel depth `draft` and checks its rings, ghosts, fluid and
+/// counts about the centre height `zc` it must have; returns the layout and the
+/// highest fluid particle above the circle's top (none when it pierces the surface).
+fn built_circle(draft: f64, zc: f64) -> (TankLayout, Option<f64>) {
     let dx = 0.25;
     let layout = TankLayout::section(
-        &hull(SectionShape::Circle, 1.0),
+        &hull(SectionShape::Circle, draft),
         &design(),
         2.5,
         9.81,
@@ -47,8 +49,9 @@ fn a_circular_section_is_rings_of_body_particles_with_radial_ghosts() {
         )
         .unwrap();
     let p = &setup.particles;
-    let (r_hull, zc) = (1.0, layout.depth);
+    let r_hull = 1.0;
     let mut rings = [0usize; 2];
+    let mut above: Option<f64> = None;
     for i in 0..p.len() {
         let r = p.pos[i][0].hypot(p.pos[i][2] - zc);
         match p.kind[i] {
@@ -70,7 +73,12 @@ fn a_circular_section_is_rings_of_body_particles_with_radial_ghosts() {
                 let cross = p.pos[i][0] * g[1] - (p.pos[i][2] - zc) * g[0];
                 assert!(cross.abs() < 1e-12);
             }
-            Kind::Fluid => assert!(r > r_hull + 0.25 * dx, "fluid inside the hull, r = {r}"),
+            Kind::Fluid => {
+                assert!(r > r_hull + 0.25 * dx, "fluid inside the hull, r = {r}");
+                if p.pos[i][0] < dx && p.pos[i][2] > zc {
+                    above = Some(above.unwrap_or(f64::MIN).max(p.pos[i][2]));
+                }
+            }
             _ => {}
         }
     }
@@ -81,8 +89,45 @@ fn a_circular_section_is_rings_of_body_particles_with_radial_ghosts() {
     let count = |k: Kind| (0..p.len()).filter(|&i| p.kind[i] == k).count();
     assert_eq!((fluid, body), (count(Kind::Fluid), count(Kind::Body)));
     assert_eq!(walls, count(Kind::Wall));
+    (layout, above)
+}
+
+#[test]
+fn a_circular_section_is_rings_of_body_particles_with_radial_ghosts() {
+    // centred on the waterline of the 5 m tank
+    let (layout, above) = built_circle(1.0, 5.0);
+    assert!(
+        above.is_none(),
+        "fluid above the half-immersed circle: {above:?}"
+    );
+    assert!(!layout.is_submerged_circle());
     // the waterplane is the circle's diameter
     assert_eq!(layout.waterplane(), (1.0, 2.0));
+}
+
+#[test]
+fn a_submerged_circle_has_water_over_it_and_no_waterplane() {
+    // keel 4 m deep in 5 m of water: centre 2 m above the tank bottom, top 2 m under
+    let (layout, above) = built_circle(4.0, 2.0);
+    assert!(layout.is_submerged_circle());
+    let top = above.expect("fluid over the submerged circle");
+    assert!(
+        (top - (5.0 - 0.125)).abs() < 1e-9,
+        "highest fluid over it at {top}"
+    );
+    assert_eq!(layout.waterplane(), (1.0, 0.0));
+    // a circle neither half-immersed nor 2 dx under the water is refused
+    let e = TankLayout::section(
+        &hull(SectionShape::Circle, 2.2),
+        &design(),
+        2.5,
+        9.81,
+        0.25,
+        1,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("hull.draft") && e.contains("submerged"), "{e}");
 }
 
 #[test]
