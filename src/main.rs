@@ -106,6 +106,10 @@ enum Command {
         /// Frequency (rad/s), one of radiation.frequencies.
         #[arg(long)]
         omega: f64,
+        /// Only the frequency's body-at-rest run (with `radiation.rest_run`; a
+        /// parallel sweep runs these first).
+        #[arg(long)]
+        rest: bool,
         #[command(flatten)]
         run: RunArgs,
     },
@@ -336,10 +340,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             case,
             mode,
             omega,
+            rest,
             run,
         } => {
             let (case, out) = prepare_run(&case, &run, &backend)?;
-            commands::radiation::run_one(&case, &mode, omega, &out, run.resume, run.quiet)?;
+            if rest {
+                commands::radiation::run_rest(&case, &mode, omega, &out, run.quiet)?;
+            } else {
+                commands::radiation::run_one(&case, &mode, omega, &out, run.resume, run.quiet)?;
+            }
         }
         Command::Sweep {
             case,

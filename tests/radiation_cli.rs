@@ -101,6 +101,110 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
     );
 }
 
+/// `radiation.rest_run`: the sweep first runs the tank with the body at rest, once,
+/// into `rest-w<omega>`, and the forced job's analysis subtracts it; `run --rest` runs
+/// only that (refused where the case does not ask for it) and does not repeat it.
+#[test]
+fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
+    // (its reference table is read relative to the case file)
+    let base = text.split("[reference]").next().unwrap();
+    let dir = temp_dir("rest-run");
+    let plain = dir.join("plain.toml");
+    std::fs::write(&plain, base.replace("periods = 8", "periods = 5")).unwrap();
+    let out = bin()
+        .args([
+            "run", "--mode", "heave", "--omega", "2.5057", "--rest", "--quiet",
+        ])
+        .arg(&plain)
+        .arg("--out")
+        .arg(dir.join("plain"))
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && e.contains("radiation.rest_run"),
+        "{e}"
+    );
+    let case = dir.join("rest.toml");
+    std::fs::write(
+        &case,
+        base.replace("periods = 8", "periods = 5\nrest_run = true"),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    ok(&bin()
+        .args(["sweep", "--quiet"])
+        .arg(&case)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap());
+    let rest = out.join("rest-w2.5057");
+    assert!(rest.join("rest.done").exists());
+    let rest_csv = std::fs::read_to_string(rest.join("forces.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = rest_csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    // the body never moved, and the run lasted as long as the forced one
+    assert!(rows.iter().all(|r| r[1] == 0.0 && r[2] == 0.0));
+    let forced_csv = std::fs::read_to_string(out.join("heave-w2.5057/forces.csv")).unwrap();
+    let last = |csv: &str| -> f64 {
+        csv.lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    assert!(
+        (last(&rest_csv) - last(&forced_csv)).abs() < 0.01,
+        "rest and forced runs end apart"
+    );
+    let report: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("heave-w2.5057/result.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(report["rest_run"].as_str(), Some("rest-w2.5057"));
+    let a = report["result"]["coefficients"][0]["added_mass"]
+        .as_f64()
+        .unwrap();
+    let b = report["result"]["coefficients"][0]["damping"]
+        .as_f64()
+        .unwrap();
+    // the bounds of the default sweep's test above (potential flow 1,650 kg/m)
+    assert!(
+        (a / 1650.0 - 1.0).abs() < 0.5 && b > 0.0,
+        "A = {a}, B = {b}"
+    );
+    // asked again, the rest run is read back, not repeated
+    let stamp = std::fs::metadata(rest.join("forces.csv"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    ok(&bin()
+        .args([
+            "run", "--mode", "heave", "--omega", "2.5057", "--rest", "--quiet",
+        ])
+        .arg(&case)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap());
+    assert_eq!(
+        std::fs::metadata(rest.join("forces.csv"))
+            .unwrap()
+            .modified()
+            .unwrap(),
+        stamp
+    );
+}
+
 /// The circular section's case passes `check`, which lays out its rings and counts them.
 #[test]
 fn check_accepts_the_circular_section_cases() {

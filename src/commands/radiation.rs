@@ -52,6 +52,9 @@ pub struct JobReport {
     /// Where the body's work went over the steady window (absent in older results).
     #[serde(default)]
     pub energy: Option<EnergyBudget>,
+    /// The rest run whose force history was subtracted (`radiation.rest_run`).
+    #[serde(default)]
+    pub rest_run: Option<String>,
 }
 
 /// Mean powers over the steady window, whole body (per metre for a slab): what the
@@ -177,16 +180,55 @@ fn read_waves(path: &Path, probes: usize) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
     Ok((t, e))
 }
 
-/// Runs (or resumes) one job into its folder under `out` and analyses it.
-pub fn run_job(
+/// Marker written into a rest run's folder once it has run to its end.
+const REST_DONE: &str = "rest.done";
+
+/// The body-at-rest companion run of `job`'s frequency (`radiation.rest_run`): run (or
+/// resumed) into `rest-w<omega>` under `out` unless it has finished before, and its
+/// force history read back.
+pub fn ensure_rest_run(
     rc: &RadiationCase,
     job: &Job,
     out: &Path,
+    quiet: bool,
+) -> Result<ForceHistory> {
+    let dir = out.join(job.rest_folder());
+    if !dir.join(REST_DONE).exists() {
+        let rest = job.at_rest();
+        let run = rc.run_for(&rest)?;
+        let resume = dir.join(crate::runner::CHECKPOINT).exists();
+        if !quiet {
+            eprintln!(
+                "{}: the body at rest, for the forced runs at ω = {}",
+                job.rest_folder(),
+                job.omega
+            );
+        }
+        simulate_job(rc, &run, &dir, resume, quiet)?;
+        std::fs::write(dir.join(REST_DONE), format!("{}\n", run.duration))?;
+    }
+    let forces_csv = dir.join("forces.csv");
+    let rows = read_rows(&forces_csv)?;
+    history_from_rows(&rows, &forces_csv, rc.modes.len())
+}
+
+/// What [`simulate_job`] reports.
+struct Simulated {
+    particles: usize,
+    steps: u64,
+    wall_seconds: f64,
+}
+
+/// Runs (or resumes) one job's simulation into `dir`: forces.csv, waves.csv (with
+/// probes), energy.csv and checkpoints.
+fn simulate_job(
+    rc: &RadiationCase,
+    run: &coupling::RadiationRun,
+    dir: &Path,
     resume: bool,
     quiet: bool,
-) -> Result<JobReport> {
-    let run = rc.run_for(job)?;
-    let dir = job_dir(out, job);
+) -> Result<Simulated> {
+    let job = &run.job;
     let setup = run
         .setup(&rc.scheme, &rc.modes, rc.kinematics)
         .map_err(anyhow::Error::from)?;
@@ -226,7 +268,7 @@ pub fn run_job(
         progress: !quiet,
         label: format!("{} {}", rc.name, job.folder()),
     };
-    let mut runner = Runner::new(&dir, plan, &series, &mut sim, &mut driver, resume)?;
+    let mut runner = Runner::new(dir, plan, &series, &mut sim, &mut driver, resume)?;
     let n = sim.particles().len();
     if !quiet {
         eprintln!(
@@ -286,9 +328,39 @@ pub fn run_job(
         }
         Ok(())
     })?;
+    Ok(Simulated {
+        particles: n,
+        steps: sim.steps(),
+        wall_seconds: summary.wall_seconds,
+    })
+}
+
+/// Runs (or resumes) one job into its folder under `out` and analyses it (first the
+/// frequency's rest run, with `radiation.rest_run`).
+pub fn run_job(
+    rc: &RadiationCase,
+    job: &Job,
+    out: &Path,
+    resume: bool,
+    quiet: bool,
+) -> Result<JobReport> {
+    let run = rc.run_for(job)?;
+    let rest = if rc.spec.rest_run {
+        Some(ensure_rest_run(rc, job, out, quiet)?)
+    } else {
+        None
+    };
+    let dir = job_dir(out, job);
+    let sim = simulate_job(rc, &run, &dir, resume, quiet)?;
+    let names: Vec<String> = rc.modes.iter().map(|m| m.name.clone()).collect();
+    let probes: Vec<f64> = rc.spec.wave_probes.clone();
     let forces_csv = dir.join("forces.csv");
     let force_rows = read_rows(&forces_csv)?;
-    let history = history_from_rows(&force_rows, &forces_csv, names.len())?;
+    let mut history = history_from_rows(&force_rows, &forces_csv, names.len())?;
+    if let Some(rest) = &rest {
+        history = coupling::radiation::subtract_rest(&history, rest)
+            .with_context(|| format!("{}: subtracting {}", job.folder(), job.rest_folder()))?;
+    }
     let result = run.analyse(&history).map_err(anyhow::Error::from)?;
     let waves = if probes.is_empty() {
         Vec::new()
@@ -303,10 +375,11 @@ pub fn run_job(
     let report = JobReport {
         result,
         waves,
-        particles: n,
-        steps: sim.steps(),
-        wall_seconds: summary.wall_seconds,
+        particles: sim.particles,
+        steps: sim.steps,
+        wall_seconds: sim.wall_seconds,
         energy,
+        rest_run: rest.is_some().then(|| job.rest_folder()),
     };
     std::fs::write(
         dir.join("result.json"),
@@ -401,6 +474,21 @@ fn print_report(r: &JobReport) {
     }
 }
 
+/// `hydroelastic run <case> --mode M --omega W --rest`: only the frequency's rest run
+/// (a parallel sweep runs these first).
+pub fn run_rest(case: &Case, mode: &str, omega: f64, out: &Path, quiet: bool) -> Result<()> {
+    let rc = RadiationCase::from_case(case)?;
+    if !rc.spec.rest_run {
+        bail!("--rest: the case does not ask for rest runs (radiation.rest_run = true)");
+    }
+    let job = rc.job(mode, omega)?;
+    ensure_rest_run(&rc, &job, out, quiet)?;
+    if !quiet {
+        println!("{}: done", job.rest_folder());
+    }
+    Ok(())
+}
+
 /// `hydroelastic run <case> --mode M --omega W`.
 pub fn run_one(
     case: &Case,
@@ -442,10 +530,30 @@ pub fn sweep(
             out.display()
         );
     }
+    if rc.spec.rest_run {
+        // one rest run per frequency, before the forced runs that subtract it
+        let mut rests: Vec<&Job> = Vec::new();
+        for j in &pending {
+            if !out.join(j.rest_folder()).join(REST_DONE).exists()
+                && !rests.iter().any(|r| r.rest_folder() == j.rest_folder())
+            {
+                rests.push(j);
+            }
+        }
+        if jobs > 1 && rests.len() > 1 {
+            let path = case_path
+                .context("--jobs needs a case file (the built-in default runs in one process)")?;
+            run_parallel(path, out, &rests, jobs, rc.scheme.backend, quiet, true)?;
+        } else {
+            for j in &rests {
+                ensure_rest_run(&rc, j, out, quiet)?;
+            }
+        }
+    }
     if jobs > 1 && pending.len() > 1 {
         let path = case_path
             .context("--jobs needs a case file (the built-in default runs in one process)")?;
-        run_parallel(path, out, &pending, jobs, rc.scheme.backend, quiet)?;
+        run_parallel(path, out, &pending, jobs, rc.scheme.backend, quiet, false)?;
     } else {
         for j in &pending {
             let resume = job_dir(out, j).join(crate::runner::CHECKPOINT).exists();
@@ -493,6 +601,7 @@ fn run_parallel(
     jobs: usize,
     backend: fluid_sph::gpu::Backend,
     quiet: bool,
+    rest: bool,
 ) -> Result<()> {
     let exe = std::env::current_exe()?;
     let threads = (std::thread::available_parallelism()
@@ -526,13 +635,19 @@ fn run_parallel(
                     "--out",
                 ])
                 .arg(out);
-            if job_dir(out, j).join(crate::runner::CHECKPOINT).exists() {
+            let (folder, dir) = if rest {
+                cmd.arg("--rest");
+                (j.rest_folder(), out.join(j.rest_folder()))
+            } else {
+                (j.folder(), job_dir(out, j))
+            };
+            if dir.join(crate::runner::CHECKPOINT).exists() {
                 cmd.arg("--resume");
             }
             if !quiet {
-                println!("started {} ({threads} threads)", j.folder());
+                println!("started {folder} ({threads} threads)");
             }
-            running.push((j.folder(), cmd.spawn()?));
+            running.push((folder, cmd.spawn()?));
         }
         std::thread::sleep(std::time::Duration::from_millis(200));
         let mut i = 0;

@@ -67,6 +67,14 @@ pub struct RadiationSpec {
     /// period [0: the force at t = 0].
     #[serde(default)]
     pub settle_periods: f64,
+    /// Also run each frequency's tank with the body held still (`rest-w<omega>`) and
+    /// subtract that run's force history from every forced run's at that frequency,
+    /// instead of the static force alone: the buoyancy and the tank's own motion after
+    /// its hydrostatic start (a slow oscillation of the hull force, a few per cent of
+    /// the buoyancy) are the same in both runs and cancel, so no settling is needed
+    /// and the analysis window may start early. One extra run per frequency [false].
+    #[serde(default)]
+    pub rest_run: bool,
     /// Total simulated periods; if absent the run lasts until reflected waves return
     /// (and at least ramp + transient + 4 periods).
     #[serde(default)]
@@ -290,6 +298,21 @@ impl Job {
     pub fn period(&self) -> f64 {
         2.0 * std::f64::consts::PI / self.omega
     }
+
+    /// The body-at-rest companion of this job ([`RadiationSpec::rest_run`]): the same
+    /// tank, timing and duration with amplitude 0, shared by every mode at this
+    /// frequency.
+    pub fn at_rest(&self) -> Job {
+        Job {
+            amplitude: 0.0,
+            ..self.clone()
+        }
+    }
+
+    /// The rest run's folder name: `rest-w<omega>`.
+    pub fn rest_folder(&self) -> String {
+        format!("rest-w{:.4}", self.omega)
+    }
 }
 
 /// Everything needed to run and analyse one job.
@@ -323,6 +346,79 @@ pub struct ForceHistory {
     pub q: Vec<f64>,
     /// Raw generalised forces F_s(t), one vector per projection mode.
     pub forces: Vec<Vec<f64>>,
+}
+
+/// The forced run's history less the body-at-rest run's: every projected force at the
+/// forced run's times minus the rest run's, interpolated linearly between its samples
+/// (the two runs take different variable time steps). The rest run must cover the
+/// forced run's span (to within two of its last steps) and project on as many modes.
+pub fn subtract_rest(
+    forced: &ForceHistory,
+    rest: &ForceHistory,
+) -> Result<ForceHistory, CouplingError> {
+    if rest.forces.len() != forced.forces.len() {
+        return Err(CouplingError::Analysis(format!(
+            "the rest run projects on {} modes, the forced run on {}",
+            rest.forces.len(),
+            forced.forces.len()
+        )));
+    }
+    let (Some(&r0), Some(&r1)) = (rest.t.first(), rest.t.last()) else {
+        return Err(CouplingError::Analysis("the rest run has no rows".into()));
+    };
+    let (f0, f1) = (
+        forced.t.first().copied().unwrap_or(0.0),
+        forced.t.last().copied().unwrap_or(0.0),
+    );
+    // the runs end within a time step of each other; the rest run's last value holds
+    // over that gap
+    let n = rest.t.len();
+    let slack = if n > 1 {
+        2.0 * (rest.t[n - 1] - rest.t[n - 2])
+    } else {
+        0.0
+    } + 1e-9 * f1.abs().max(1.0);
+    if r0 > f0 + slack || r1 < f1 - slack {
+        return Err(CouplingError::Analysis(format!(
+            "the rest run covers {r0:.3}–{r1:.3} s, short of the forced run's {f0:.3}–{f1:.3} s (run it to the end)"
+        )));
+    }
+    let mut k = 0;
+    let at: Vec<(usize, f64)> = forced
+        .t
+        .iter()
+        .map(|&t| {
+            while k + 2 < rest.t.len() && rest.t[k + 1] < t {
+                k += 1;
+            }
+            let (a, b) = (rest.t[k], rest.t[(k + 1).min(rest.t.len() - 1)]);
+            let w = if b > a {
+                ((t - a) / (b - a)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (k, w)
+        })
+        .collect();
+    let forces = forced
+        .forces
+        .iter()
+        .zip(&rest.forces)
+        .map(|(f, r)| {
+            f.iter()
+                .zip(&at)
+                .map(|(fi, &(k, w))| {
+                    let r1 = r[(k + 1).min(r.len() - 1)];
+                    fi - ((1.0 - w) * r[k] + w * r1)
+                })
+                .collect()
+        })
+        .collect();
+    Ok(ForceHistory {
+        t: forced.t.clone(),
+        q: forced.q.clone(),
+        forces,
+    })
 }
 
 /// The analysis of one job.

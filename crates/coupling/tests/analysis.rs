@@ -2,6 +2,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use coupling::fourier::{estimate, harmonic_amplitude};
+use coupling::radiation::subtract_rest;
 use coupling::table::{read_csv, write_csv};
 use coupling::wamit;
 use coupling::{Coefficient, ForceHistory, ForcedMotion, Job, RadiationRun, TankDesign};
@@ -92,6 +93,82 @@ fn recovers_added_mass_and_damping_from_a_synthetic_force() {
         .collect();
     let amp = harmonic_amplitude(&t, &y, omega, 3.0, 3.0 + 10.0 * period).unwrap();
     assert!((amp - 0.37).abs() < 1e-6);
+}
+
+/// A tank whose hull force rings after its hydrostatic start (a slow oscillation of a
+/// few per cent of the buoyancy, as the submerged circle's, which each window's trend
+/// fit mostly removes, and a decaying tank mode near the forcing frequency, which it
+/// does not) spoils A and B fitted over a few periods; subtracting the same tank's
+/// body-at-rest run, sampled at other (variable) times, recovers them.
+#[test]
+fn subtracting_the_rest_run_removes_the_tanks_own_slow_oscillation() {
+    let (a, b, c, f0) = (2.7e3, 7.7e2, 0.0, 3.1e4);
+    let (omega, qa) = (2.5057, 0.1);
+    let motion = ForcedMotion {
+        amplitude: qa,
+        omega,
+        ramp: 0.0,
+        start: 0.0,
+    };
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let slow = |t: f64| {
+        1.3e3 * (0.25 * omega * t + 0.7).sin() * (-t / 40.0).exp()
+            + 3.0e2 * (0.85 * omega * t + 0.3).cos() * (-t / 30.0).exp()
+    };
+    let times = |seed: u64| {
+        let mut t = vec![0.0];
+        let mut s = seed;
+        while *t.last().unwrap() < 9.0 * period {
+            let dt = period / 3000.0 * (1.0 + 0.3 * rand(&mut s));
+            t.push(t.last().unwrap() + dt);
+        }
+        t
+    };
+    let mut forced = ForceHistory::default();
+    let mut f = Vec::new();
+    for ti in times(11) {
+        let (q, _) = motion.at(ti);
+        f.push(
+            a * omega * omega * qa * (omega * ti).sin() - b * omega * qa * (omega * ti).cos()
+                + f0
+                + slow(ti)
+                - c * q,
+        );
+        forced.t.push(ti);
+        forced.q.push(q);
+    }
+    forced.forces = vec![f];
+    let rest_t = times(23);
+    let rest = ForceHistory {
+        q: vec![0.0; rest_t.len()],
+        forces: vec![rest_t.iter().map(|&t| f0 + slow(t)).collect()],
+        t: rest_t,
+    };
+    let run = synthetic_run(omega, qa, c);
+    let fit = |h: &ForceHistory| {
+        let dynamic = run.dynamic_forces(h);
+        estimate(&h.t, &dynamic[0], omega, qa, 3.0 * period, 7.0 * period).unwrap()
+    };
+    let raw = fit(&forced);
+    assert!(
+        (raw.damping - b).abs() > 0.1 * b,
+        "the tank's ringing should spoil B over 4 periods: {}",
+        raw.damping
+    );
+    let clean = fit(&subtract_rest(&forced, &rest).unwrap());
+    assert!(
+        (clean.added_mass - a).abs() < 1e-4 * a && (clean.damping - b).abs() < 1e-3 * b,
+        "A = {}, B = {} against {a}, {b}",
+        clean.added_mass,
+        clean.damping
+    );
+    // a rest run that stops early is refused
+    let mut short = rest.clone();
+    let keep = short.t.len() / 2;
+    short.t.truncate(keep);
+    short.forces[0].truncate(keep);
+    let e = subtract_rest(&forced, &short).unwrap_err().to_string();
+    assert!(e.contains("rest run covers"), "{e}");
 }
 
 fn synthetic_run(omega: f64, qa: f64, c: f64) -> RadiationRun {
