@@ -7,6 +7,18 @@ use coupling::table::{read_csv, write_csv};
 use coupling::wamit;
 use coupling::{Coefficient, ForceHistory, ForcedMotion, Job, RadiationRun, TankDesign};
 
+/// Unevenly spaced sample times over `periods` periods, about `per_period` a period,
+/// as a variable time step gives.
+fn uneven_times(period: f64, periods: f64, per_period: f64, seed: u64) -> Vec<f64> {
+    let mut t = vec![0.0];
+    let mut s = seed;
+    while *t.last().unwrap() < periods * period {
+        let dt = period / per_period * (1.0 + 0.3 * rand(&mut s));
+        t.push(t.last().unwrap() + dt);
+    }
+    t
+}
+
 fn rand(state: &mut u64) -> f64 {
     *state ^= *state << 13;
     *state ^= *state >> 7;
@@ -27,13 +39,8 @@ fn recovers_added_mass_and_damping_from_a_synthetic_force() {
         start: 0.0,
     };
     let period = 2.0 * std::f64::consts::PI / omega;
-    // unevenly spaced samples, as a variable time step gives
-    let mut t = vec![0.0];
+    let t = uneven_times(period, 30.0, 2000.0, 7);
     let mut s = 7u64;
-    while *t.last().unwrap() < 30.0 * period {
-        let dt = period / 2000.0 * (1.0 + 0.3 * rand(&mut s));
-        t.push(t.last().unwrap() + dt);
-    }
     let amplitude = a * omega * omega * qa;
     let mut history = ForceHistory::default();
     let mut f = Vec::new();
@@ -115,15 +122,7 @@ fn subtracting_the_rest_run_removes_the_tanks_own_slow_oscillation() {
         1.3e3 * (0.25 * omega * t + 0.7).sin() * (-t / 40.0).exp()
             + 3.0e2 * (0.85 * omega * t + 0.3).cos() * (-t / 30.0).exp()
     };
-    let times = |seed: u64| {
-        let mut t = vec![0.0];
-        let mut s = seed;
-        while *t.last().unwrap() < 9.0 * period {
-            let dt = period / 3000.0 * (1.0 + 0.3 * rand(&mut s));
-            t.push(t.last().unwrap() + dt);
-        }
-        t
-    };
+    let times = |seed: u64| uneven_times(period, 9.0, 3000.0, seed);
     let mut forced = ForceHistory::default();
     let mut f = Vec::new();
     for ti in times(11) {

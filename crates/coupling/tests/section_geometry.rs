@@ -17,6 +17,13 @@ fn hull(section: SectionShape, draft: f64) -> BoxHull {
     }
 }
 
+/// The error of laying out a 2-D section of `hull` (which must be refused).
+fn section_refusal(hull: &BoxHull) -> String {
+    TankLayout::section(hull, &design(), 2.5, 9.81, 0.25, 1)
+        .unwrap_err()
+        .to_string()
+}
+
 fn design() -> TankDesign {
     TankDesign {
         half: false,
@@ -117,31 +124,13 @@ fn a_submerged_circle_has_water_over_it_and_no_waterplane() {
     );
     assert_eq!(layout.waterplane(), (1.0, 0.0));
     // a circle neither half-immersed nor 2 dx under the water is refused
-    let e = TankLayout::section(
-        &hull(SectionShape::Circle, 2.2),
-        &design(),
-        2.5,
-        9.81,
-        0.25,
-        1,
-    )
-    .unwrap_err()
-    .to_string();
+    let e = section_refusal(&hull(SectionShape::Circle, 2.2));
     assert!(e.contains("hull.draft") && e.contains("submerged"), "{e}");
 }
 
 #[test]
 fn a_circle_off_the_waterline_or_in_a_barge_run_is_refused_naming_the_key() {
-    let e = TankLayout::section(
-        &hull(SectionShape::Circle, 0.8),
-        &design(),
-        2.5,
-        9.81,
-        0.25,
-        1,
-    )
-    .unwrap_err()
-    .to_string();
+    let e = section_refusal(&hull(SectionShape::Circle, 0.8));
     assert!(e.contains("hull.draft"), "{e}");
     let e = TankLayout::barge(&hull(SectionShape::Circle, 1.0), &design(), 2.5, 9.81, 0.25)
         .unwrap_err()
@@ -149,8 +138,6 @@ fn a_circle_off_the_waterline_or_in_a_barge_run_is_refused_naming_the_key() {
     assert!(e.contains("hull.section"), "{e}");
     let mut low = hull(SectionShape::Circle, 1.0);
     low.depth = 1.5;
-    let e = TankLayout::section(&low, &design(), 2.5, 9.81, 0.25, 1)
-        .unwrap_err()
-        .to_string();
+    let e = section_refusal(&low);
     assert!(e.contains("hull.depth"), "{e}");
 }
