@@ -35,9 +35,7 @@ impl HullSpec {
                 bail!("{key} must be a positive length in metres (got {v})");
             }
         }
-        let submerged_circle =
-            self.section == coupling::SectionShape::Circle && self.draft > 0.5 * self.breadth;
-        if self.draft >= self.depth && !submerged_circle {
+        if self.draft >= self.depth && !self.to_box_hull().is_submerged() {
             bail!(
                 "hull.draft ({}) must be less than hull.depth ({}): the deck would be under water",
                 self.draft,
@@ -45,6 +43,17 @@ impl HullSpec {
             );
         }
         Ok(())
+    }
+
+    /// The particulars as the coupling crate's box hull.
+    pub fn to_box_hull(&self) -> coupling::BoxHull {
+        coupling::BoxHull {
+            length: self.length,
+            breadth: self.breadth,
+            depth: self.depth,
+            draft: self.draft,
+            section: self.section,
+        }
     }
 
     /// Displaced volume L·B·T.

@@ -183,14 +183,7 @@ impl Case {
 
     /// The `[hull]` as the coupling crate's box hull.
     pub fn box_hull(&self) -> Result<coupling::BoxHull> {
-        let h = self.hull()?;
-        Ok(coupling::BoxHull {
-            length: h.length,
-            breadth: h.breadth,
-            depth: h.depth,
-            draft: h.draft,
-            section: h.section,
-        })
+        Ok(self.hull()?.to_box_hull())
     }
 
     /// The `[water]` table, or its defaults when absent.

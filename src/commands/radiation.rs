@@ -861,7 +861,8 @@ pub fn check(case: &Case) -> Result<()> {
             * job.amplitude;
         // the room the motion has: freeboard and draft, or for a submerged circle the
         // water over its top
-        let room = if rc.hull.is_submerged() {
+        let submerged = rc.hull.is_submerged();
+        let room = if submerged {
             rc.hull.draft - rc.hull.breadth
         } else {
             (rc.hull.depth - rc.hull.draft).min(rc.hull.draft)
@@ -872,7 +873,7 @@ pub fn check(case: &Case) -> Result<()> {
                 job.folder(),
                 job.amplitude,
                 max_disp,
-                if rc.hull.is_submerged() {
+                if submerged {
                     "water over the submerged section's top"
                 } else {
                     "freeboard or draft"

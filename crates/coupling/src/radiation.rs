@@ -383,21 +383,23 @@ pub fn subtract_rest(
             "the rest run covers {r0:.3}–{r1:.3} s, short of the forced run's {f0:.3}–{f1:.3} s (run it to the end)"
         )));
     }
+    // for each forced time: the rest samples either side and the weight of the later
     let mut k = 0;
-    let at: Vec<(usize, f64)> = forced
+    let at: Vec<(usize, usize, f64)> = forced
         .t
         .iter()
         .map(|&t| {
-            while k + 2 < rest.t.len() && rest.t[k + 1] < t {
+            while k + 2 < n && rest.t[k + 1] < t {
                 k += 1;
             }
-            let (a, b) = (rest.t[k], rest.t[(k + 1).min(rest.t.len() - 1)]);
+            let k1 = (k + 1).min(n - 1);
+            let (a, b) = (rest.t[k], rest.t[k1]);
             let w = if b > a {
                 ((t - a) / (b - a)).clamp(0.0, 1.0)
             } else {
                 0.0
             };
-            (k, w)
+            (k, k1, w)
         })
         .collect();
     let forces = forced
@@ -407,10 +409,7 @@ pub fn subtract_rest(
         .map(|(f, r)| {
             f.iter()
                 .zip(&at)
-                .map(|(fi, &(k, w))| {
-                    let r1 = r[(k + 1).min(r.len() - 1)];
-                    fi - ((1.0 - w) * r[k] + w * r1)
-                })
+                .map(|(fi, &(k, k1, w))| fi - ((1.0 - w) * r[k] + w * r[k1]))
                 .collect()
         })
         .collect();
