@@ -24,6 +24,7 @@ pub mod grid;
 pub mod kernel;
 pub mod particles;
 pub mod probes;
+pub mod roughness;
 pub mod scheme;
 pub mod setup;
 pub mod simulation;
