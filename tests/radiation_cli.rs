@@ -209,7 +209,12 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
 #[test]
 fn check_accepts_the_circular_section_cases() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    for case in ["heave-circle.toml", "heave-circle-submerged.toml"] {
+    // the half-immersed circle keeps h = 1.3 dx and is warned of its rough hull; the
+    // submerged one runs at h = 2 dx, smooth enough for no warning
+    for (case, rough) in [
+        ("heave-circle.toml", true),
+        ("heave-circle-submerged.toml", false),
+    ] {
         let s = ok(&bin()
             .arg("check")
             .arg(root.join("cases").join(case))
@@ -219,6 +224,8 @@ fn check_accepts_the_circular_section_cases() {
             s.contains("heave-w2.5057") && s.contains("consistent"),
             "{case}: {s}"
         );
+        assert!(s.contains("wall roughness at h = "), "{case}: {s}");
+        assert_eq!(s.contains("warning: above 1e-3"), rough, "{case}: {s}");
     }
     // a submerged circle's amplitude is bounded by the water over its top (2 m here)
     let base = std::fs::read_to_string(root.join("cases/heave-circle-submerged.toml")).unwrap();

@@ -784,6 +784,27 @@ impl RunEstimate {
     }
 }
 
+/// Largest tangential over normal force of a lattice wall at which the hull's force
+/// damping still comes out near potential flow (README, "Boundary roughness").
+const ROUGHNESS_WARNING: f64 = 1e-3;
+
+/// `check`'s line on how rough the hull's particle surface is for this h/dx
+/// ([`fluid_sph::roughness`]), with a warning where it inflates the force damping.
+pub fn describe_wall_roughness(h_coefficient: f64) -> String {
+    let layers = 2;
+    let r = fluid_sph::roughness::lattice_wall_roughness(h_coefficient, layers);
+    let mut line = format!(
+        "wall roughness at h = {h_coefficient} dx: {r:.1e} (largest tangential over normal force on a particle sliding along a lattice wall)"
+    );
+    if r > ROUGHNESS_WARNING {
+        line.push_str(&format!(
+            "\n  warning: above {ROUGHNESS_WARNING:e} the fluid pressed against the hull rubs on it (the submerged circle's force damping: 8.9 times potential flow's at h = 1.3 dx, 3.2 times at 2 dx; README, \"Boundary roughness\"); fluid.h_coefficient = 2.0 gives {:.1e}",
+            fluid_sph::roughness::lattice_wall_roughness(2.0, layers)
+        ));
+    }
+    line
+}
+
 pub fn check(case: &Case) -> Result<()> {
     let rc = RadiationCase::from_case(case)?;
     if let Some(d) = &case.description {
@@ -910,6 +931,7 @@ pub fn check(case: &Case) -> Result<()> {
         "{}",
         fluid_sph::gpu::resident::describe_gpu_form(&rc.scheme)
     );
+    println!("{}", describe_wall_roughness(rc.scheme.h_coefficient));
     if problems.is_empty() {
         println!("the case is consistent");
         Ok(())
