@@ -41,6 +41,10 @@ def main():
         sys.exit("--draft: a circle is centred on the waterline (draft B/2) or submerged "
                  f"(draft above B = {a.breadth}), got {draft}")
 
+    # Capytaine logs through the root logger, to standard output unless a handler is
+    # already set; its messages must not end up in the CSV this script prints.
+    import logging
+    logging.basicConfig(stream=sys.stderr, level=logging.WARNING)
     import capytaine as cpt
 
     n = lambda s: max(1, int(round(s / a.panel)))

@@ -284,3 +284,37 @@ fn check_prints_the_jobs_and_refuses_inconsistent_cases() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+#[test]
+fn every_shipped_reference_table_reads() {
+    // a case's [reference] table is only read when its sweep ends, so a table that
+    // does not parse (a tool's log line at its top, say) would spoil a finished sweep
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases");
+    let mut tables = 0;
+    for entry in std::fs::read_dir(&root).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+            continue;
+        }
+        let case: toml::Value = toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let Some(csv) = case
+            .get("reference")
+            .and_then(|r| r.get("csv"))
+            .and_then(|c| c.as_str())
+        else {
+            continue;
+        };
+        let rows = coupling::table::read_csv(&root.join(csv))
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(!rows.is_empty(), "{}: {csv} has no rows", path.display());
+        for r in &rows {
+            assert!(
+                r.omega > 0.0 && r.added_mass.is_finite() && r.damping.is_finite(),
+                "{}: {csv}: {r:?}",
+                path.display()
+            );
+        }
+        tables += 1;
+    }
+    assert!(tables >= 6, "only {tables} reference tables found");
+}
