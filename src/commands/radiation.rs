@@ -784,14 +784,14 @@ impl RunEstimate {
     }
 }
 
-/// Largest tangential over normal force of a lattice wall at which the hull's force
-/// damping still comes out near potential flow (README, "Boundary roughness").
+/// Roughness of the hull's lattice wall above which its rubbing dominates the force
+/// damping (the submerged circle: 8.9 × potential flow's at 4.4e-3, 3.2 × at 8.0e-5;
+/// README, "Boundary roughness").
 const ROUGHNESS_WARNING: f64 = 1e-3;
 
 /// `check`'s line on how rough the hull's particle surface is for this h/dx
 /// ([`fluid_sph::roughness`]), with a warning where it inflates the force damping.
-pub fn describe_wall_roughness(h_coefficient: f64) -> String {
-    let layers = 2;
+pub fn describe_wall_roughness(h_coefficient: f64, layers: usize) -> String {
     let r = fluid_sph::roughness::lattice_wall_roughness(h_coefficient, layers);
     let mut line = format!(
         "wall roughness at h = {h_coefficient} dx: {r:.1e} (largest tangential over normal force on a particle sliding along a lattice wall)"
@@ -931,7 +931,10 @@ pub fn check(case: &Case) -> Result<()> {
         "{}",
         fluid_sph::gpu::resident::describe_gpu_form(&rc.scheme)
     );
-    println!("{}", describe_wall_roughness(rc.scheme.h_coefficient));
+    println!(
+        "{}",
+        describe_wall_roughness(rc.scheme.h_coefficient, rc.spec.tank.layers)
+    );
     if problems.is_empty() {
         println!("the case is consistent");
         Ok(())
