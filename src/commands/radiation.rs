@@ -791,7 +791,7 @@ const ROUGHNESS_WARNING: f64 = 1e-3;
 
 /// `check`'s line on how rough the hull's particle surface is for this h/dx
 /// ([`fluid_sph::roughness`]), with a warning where it inflates the force damping.
-pub fn describe_wall_roughness(h_coefficient: f64, layers: usize) -> String {
+fn describe_wall_roughness(h_coefficient: f64, layers: usize) -> String {
     let r = fluid_sph::roughness::lattice_wall_roughness(h_coefficient, layers);
     let mut line = format!(
         "wall roughness at h = {h_coefficient} dx: {r:.1e} (largest tangential over normal force on a particle sliding along a lattice wall)"
