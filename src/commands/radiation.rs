@@ -130,6 +130,15 @@ fn window_means(rows: &[Vec<f64>], window: (f64, f64), cols: &[usize]) -> Option
     })
 }
 
+/// The longest stretch of whole periods from the start of `window`, or `None` where
+/// the window is shorter than one period. The body's work is measured over it: over a
+/// window that ends part-way through a period the buoyancy alone, times the
+/// displacement since the window began, would count as work.
+fn whole_periods(window: (f64, f64), period: f64) -> Option<(f64, f64)> {
+    let n = ((window.1 - window.0) / period + 1e-9).floor();
+    (n >= 1.0).then_some((window.0, window.0 + n * period))
+}
+
 /// The energy budget of a finished job from the rows of its `forces.csv` and of its
 /// `energy.csv`.
 fn energy_budget(
@@ -139,12 +148,21 @@ fn energy_budget(
     forced: usize,
 ) -> Result<EnergyBudget> {
     let energy = read_rows(&dir.join("energy.csv"))?;
-    let (t0, t1) = run.steady;
-    // −F_r q̇_r integrated over the window by the trapezoidal rule
-    let power: Vec<(f64, f64)> = forces
+    let window = whole_periods(run.steady, run.job.period()).with_context(|| {
+        format!(
+            "{}: the steady window is shorter than a period",
+            dir.display()
+        )
+    })?;
+    let (t0, t1) = window;
+    let inside: Vec<&Vec<f64>> = forces.iter().filter(|r| r[0] >= t0 && r[0] <= t1).collect();
+    // −F_r q̇_r integrated over the window by the trapezoidal rule, less the window's
+    // mean force: a constant force (the buoyancy) does no work over whole periods, but
+    // the window's ends fall between force samples and F̄ Δq there is not small
+    let mean_force = inside.iter().map(|r| r[3 + forced]).sum::<f64>() / inside.len().max(1) as f64;
+    let power: Vec<(f64, f64)> = inside
         .iter()
-        .filter(|r| r[0] >= t0 && r[0] <= t1)
-        .map(|r| (r[0], -r[3 + forced] * r[2]))
+        .map(|r| (r[0], -(r[3 + forced] - mean_force) * r[2]))
         .collect();
     let work: f64 = power
         .windows(2)
@@ -154,7 +172,7 @@ fn energy_budget(
         (Some(a), Some(b)) if b.0 > a.0 => b.0 - a.0,
         _ => bail!("{}: no rows in the steady window", dir.display()),
     };
-    let means = window_means(&energy, run.steady, &[4, 5, 6])
+    let means = window_means(&energy, window, &[4, 5, 6])
         .with_context(|| format!("{}: no energy rows in the steady window", dir.display()))?;
     let start = run.motion.start;
     let period = run.job.period();
@@ -805,6 +823,21 @@ fn describe_wall_roughness(h_coefficient: f64, layers: usize) -> String {
     line
 }
 
+/// `check`'s warning where the walls and the hull are more than one particle spacing
+/// thinner than the kernel's reach 2h: a fluid particle at the wall then has part of
+/// its support empty behind it, and the wall's push on it is short of what holds it off
+/// (with mDBC at h = 2 dx and 2 layers the default case lost a fluid particle through
+/// the tank floor within 2 s; with 4 layers it runs).
+fn describe_thin_walls(h_coefficient: f64, layers: usize) -> Option<String> {
+    let reach = 2.0 * h_coefficient;
+    (layers as f64 + 1.0 < reach - 1e-9).then(|| {
+        format!(
+            "warning: radiation.tank.layers = {layers} boundary layers are thinner than the kernel's reach 2h = {reach} dx by more than a spacing; a fluid particle at a wall sees past them ({} layers fill it)",
+            (reach - 1e-9).ceil() as usize
+        )
+    })
+}
+
 pub fn check(case: &Case) -> Result<()> {
     let rc = RadiationCase::from_case(case)?;
     if let Some(d) = &case.description {
@@ -935,10 +968,31 @@ pub fn check(case: &Case) -> Result<()> {
         "{}",
         describe_wall_roughness(rc.scheme.h_coefficient, rc.spec.tank.layers)
     );
+    if let Some(w) = describe_thin_walls(rc.scheme.h_coefficient, rc.spec.tank.layers) {
+        println!("{w}");
+    }
     if problems.is_empty() {
         println!("the case is consistent");
         Ok(())
     } else {
         bail!("the case is inconsistent:\n  {}", problems.join("\n  "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::whole_periods;
+
+    #[test]
+    fn the_power_window_is_cut_to_whole_periods() {
+        let t = 2.5076;
+        // the default case's steady window, 4.75 periods long
+        let (a, b) = whole_periods((7.5227, 19.4336), t).unwrap();
+        assert_eq!(a, 7.5227);
+        assert!((b - (7.5227 + 4.0 * t)).abs() < 1e-12, "{b}");
+        // an exact multiple is kept whole, despite round-off
+        let (_, b) = whole_periods((0.0, 3.0 * 0.1), 0.1).unwrap();
+        assert!((b - 0.3).abs() < 1e-12, "{b}");
+        assert!(whole_periods((1.0, 1.9), 1.0).is_none());
     }
 }
