@@ -49,24 +49,25 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
     // potential flow at ω' = 0.8 (shared/reference/README.md §4): a' = 0.825, b' = 0.213
     // with ρBT = 2000 kg/m and √(B/2g) = 0.3193 s
     let (a_ref, b_ref) = (0.825 * 2000.0, 0.213 * 2000.0 / (2.0f64 / 19.62).sqrt());
-    // Loose bounds for 4 particles across the draft: the added mass within 50 %; the
-    // force-based damping is known to come out 3–3.5 times too high with the dynamic
-    // boundary condition (README, "Accuracy"), so it is only bounded to a factor 5;
-    // the damping from the radiated wave one wavelength out, within 30 %.
+    // Bounds for 4 particles across the draft (mDBC, h = 2 dx): the added mass within
+    // 20 %; the force-based damping comes out 1.5-2 times too high (README, "The
+    // rectangle with mDBC at h = 2 dx"), so it is bounded to a factor 2.5; the damping
+    // from the radiated wave half a wavelength out, within 30 % (one wavelength out the
+    // wave has not yet fully arrived when the steady window opens).
     assert!(
-        (a / a_ref - 1.0).abs() < 0.5,
+        (a / a_ref - 1.0).abs() < 0.2,
         "A = {a}, potential flow {a_ref}"
     );
     assert!(
-        b > 0.0 && b < 5.0 * b_ref,
+        b > 0.0 && b < 2.5 * b_ref,
         "B = {b}, potential flow {b_ref}"
     );
     let report: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out.join("heave-w2.5057/result.json")).unwrap(),
     )
     .unwrap();
-    assert_eq!(report["waves"][1]["wavelengths"].as_f64(), Some(1.0));
-    let bw = report["waves"][1]["damping_from_waves"].as_f64().unwrap();
+    assert_eq!(report["waves"][0]["wavelengths"].as_f64(), Some(0.5));
+    let bw = report["waves"][0]["damping_from_waves"].as_f64().unwrap();
     assert!(
         (bw / b_ref - 1.0).abs() < 0.3,
         "B from waves = {bw}, potential flow {b_ref}"
@@ -108,8 +109,17 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
 fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
-    // (its reference table is read relative to the case file)
-    let base = text.split("[reference]").next().unwrap();
+    // (its reference table is read relative to the case file); plain DBC at h = 1.3 dx
+    // with 2 layers, three times as fast as the default's mDBC: this test is about the
+    // rest run's bookkeeping
+    let fast = text
+        .replace("h_coefficient = 2.0\nboundary = \"mdbc\"\n", "")
+        .replace("layers = 4 ", "layers = 2 ");
+    assert!(
+        !fast.contains("mdbc") && fast.contains("layers = 2 "),
+        "{fast}"
+    );
+    let base = fast.split("[reference]").next().unwrap();
     let dir = temp_dir("rest-run");
     let plain = dir.join("plain.toml");
     std::fs::write(&plain, base.replace("periods = 8", "periods = 5")).unwrap();
@@ -177,7 +187,7 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
     let b = report["result"]["coefficients"][0]["damping"]
         .as_f64()
         .unwrap();
-    // the bounds of the default sweep's test above (potential flow 1,650 kg/m)
+    // DBC at h = 1.3 dx: the added mass within 50 % (potential flow 1,650 kg/m)
     assert!(
         (a / 1650.0 - 1.0).abs() < 0.5 && b > 0.0,
         "A = {a}, B = {b}"
@@ -240,6 +250,35 @@ fn check_accepts_the_circular_section_cases() {
             && e.contains("water over the submerged section's top"),
         "{e}"
     );
+}
+
+/// `check` warns of boundary layers more than a spacing short of the kernel's reach 2h.
+#[test]
+fn check_warns_of_walls_thinner_than_the_kernel() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let base = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
+    let dir = temp_dir("check-layers");
+    for (h, layers, warned) in [
+        ("1.3", "2", false),
+        ("2.0", "2", true),
+        ("2.0", "3", false),
+        ("2.0", "4", false),
+    ] {
+        // the default case runs at h = 2 dx with 4 layers
+        assert!(base.contains("h_coefficient = 2.0\n") && base.contains("layers = 4 "));
+        let text = base
+            .replace("h_coefficient = 2.0\n", &format!("h_coefficient = {h}\n"))
+            .replace("layers = 4 ", &format!("layers = {layers} "));
+        let case = dir.join(format!("h{h}-l{layers}.toml"));
+        std::fs::write(&case, text).unwrap();
+        let s = ok(&bin().arg("check").arg(&case).output().unwrap());
+        assert!(s.contains("the case is consistent"), "{s}");
+        assert_eq!(
+            s.contains("boundary layers are thinner than the kernel's reach"),
+            warned,
+            "h = {h} dx, {layers} layers: {s}"
+        );
+    }
 }
 
 #[test]
