@@ -158,7 +158,8 @@ fn energy_budget(
     let inside: Vec<&Vec<f64>> = forces.iter().filter(|r| r[0] >= t0 && r[0] <= t1).collect();
     // −F_r q̇_r integrated over the window by the trapezoidal rule, less the window's
     // mean force: a constant force (the buoyancy) does no work over whole periods, but
-    // the window's ends fall between force samples and F̄ Δq there is not small
+    // the window's ends fall between force samples, and F̄ Δq over that last sample
+    // step is about 1 % of the default case's power
     let mean_force = inside.iter().map(|r| r[3 + forced]).sum::<f64>() / inside.len().max(1) as f64;
     let power: Vec<(f64, f64)> = inside
         .iter()
@@ -986,7 +987,7 @@ mod tests {
     #[test]
     fn the_power_window_is_cut_to_whole_periods() {
         let t = 2.5076;
-        // the default case's steady window, 4.75 periods long
+        // a window 4.75 periods long (the default case's analysis window)
         let (a, b) = whole_periods((7.5227, 19.4336), t).unwrap();
         assert_eq!(a, 7.5227);
         assert!((b - (7.5227 + 4.0 * t)).abs() < 1e-12, "{b}");
