@@ -272,7 +272,10 @@ fn a_coupled_heave_decay_on_the_gpu_follows_the_cpu_run() {
         .replace("h_coefficient = 2.0\nboundary = \"mdbc\"\n", "")
         .replace("layers = 4 ", "layers = 2 ");
     assert!(text.contains("dx = 0.25") && text.contains("release_time = 0.3"));
-    assert!(!text.contains("mdbc") && text.contains("layers = 2 "), "{text}");
+    assert!(
+        !text.contains("mdbc") && text.contains("layers = 2 "),
+        "{text}"
+    );
     let case = dir.join("decay.toml");
     std::fs::write(&case, text).unwrap();
     let history = |backend: &str| -> Vec<(f64, f64)> {
