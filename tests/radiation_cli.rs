@@ -257,6 +257,8 @@ fn check_accepts_the_circular_section_cases() {
 fn check_warns_of_walls_thinner_than_the_kernel() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let base = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
+    // the default case runs at h = 2 dx with 4 layers
+    assert!(base.contains("h_coefficient = 2.0\n") && base.contains("layers = 4 "));
     let dir = temp_dir("check-layers");
     for (h, layers, warned) in [
         ("1.3", "2", false),
@@ -264,8 +266,6 @@ fn check_warns_of_walls_thinner_than_the_kernel() {
         ("2.0", "3", false),
         ("2.0", "4", false),
     ] {
-        // the default case runs at h = 2 dx with 4 layers
-        assert!(base.contains("h_coefficient = 2.0\n") && base.contains("layers = 4 "));
         let text = base
             .replace("h_coefficient = 2.0\n", &format!("h_coefficient = {h}\n"))
             .replace("layers = 4 ", &format!("layers = {layers} "));

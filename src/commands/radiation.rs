@@ -18,7 +18,7 @@ use crate::commands::simulate::crossed;
 use crate::plot::{Chart, Series, Style, write_chart};
 use crate::radiation_case::RadiationCase;
 use crate::runner::{RunPlan, Runner, SavedDriver};
-use coupling::fourier::harmonic_amplitude;
+use coupling::fourier::{harmonic_amplitude, whole_periods};
 use coupling::{Coefficient, ForceHistory, ForcedMotion, Job, JobResult, RadiationRun};
 use fluid_sph::Simulation;
 
@@ -130,15 +130,6 @@ fn window_means(rows: &[Vec<f64>], window: (f64, f64), cols: &[usize]) -> Option
     })
 }
 
-/// The longest stretch of whole periods from the start of `window`, or `None` where
-/// the window is shorter than one period. The body's work is measured over it: over a
-/// window that ends part-way through a period the buoyancy alone, times the
-/// displacement since the window began, would count as work.
-fn whole_periods(window: (f64, f64), period: f64) -> Option<(f64, f64)> {
-    let n = ((window.1 - window.0) / period + 1e-9).floor();
-    (n >= 1.0).then_some((window.0, window.0 + n * period))
-}
-
 /// The energy budget of a finished job from the rows of its `forces.csv` and of its
 /// `energy.csv`.
 fn energy_budget(
@@ -148,7 +139,10 @@ fn energy_budget(
     forced: usize,
 ) -> Result<EnergyBudget> {
     let energy = read_rows(&dir.join("energy.csv"))?;
-    let window = whole_periods(run.steady, run.job.period()).with_context(|| {
+    let period = run.job.period();
+    // over whole periods: over a part period the buoyancy times the displacement since
+    // the window opened would count as work
+    let window = whole_periods(run.steady.0, run.steady.1, period).with_context(|| {
         format!(
             "{}: the steady window is shorter than a period",
             dir.display()
@@ -176,7 +170,6 @@ fn energy_budget(
     let means = window_means(&energy, window, &[4, 5, 6])
         .with_context(|| format!("{}: no energy rows in the steady window", dir.display()))?;
     let start = run.motion.start;
-    let period = run.job.period();
     let at_rest = (start >= period)
         .then(|| window_means(&energy, (start - period, start), &[4, 5, 6]))
         .flatten()
@@ -977,23 +970,5 @@ pub fn check(case: &Case) -> Result<()> {
         Ok(())
     } else {
         bail!("the case is inconsistent:\n  {}", problems.join("\n  "))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::whole_periods;
-
-    #[test]
-    fn the_power_window_is_cut_to_whole_periods() {
-        let t = 2.5076;
-        // a window 4.75 periods long (the default case's analysis window)
-        let (a, b) = whole_periods((7.5227, 19.4336), t).unwrap();
-        assert_eq!(a, 7.5227);
-        assert!((b - (7.5227 + 4.0 * t)).abs() < 1e-12, "{b}");
-        // an exact multiple is kept whole, despite round-off
-        let (_, b) = whole_periods((0.0, 3.0 * 0.1), 0.1).unwrap();
-        assert!((b - 0.3).abs() < 1e-12, "{b}");
-        assert!(whole_periods((1.0, 1.9), 1.0).is_none());
     }
 }

@@ -138,19 +138,23 @@ pub fn estimate(
     })
 }
 
+/// The longest stretch of whole periods from `t0` within [t0, t1], as (t0, end), or
+/// `None` where [t0, t1] is shorter than one period (round-off of 1e-9 periods allowed).
+/// First harmonics and a forced body's mean power are measured over whole periods: over
+/// a part period a constant force (the buoyancy) times the displacement would count.
+pub fn whole_periods(t0: f64, t1: f64, period: f64) -> Option<(f64, f64)> {
+    let n = ((t1 - t0) / period + 1e-9).floor();
+    (n >= 1.0).then_some((t0, t0 + n * period))
+}
+
 /// Amplitude of the first harmonic of a signal at ω over [t0, t1] (whole periods are
 /// used), e.g. the radiated wave height at a probe.
 pub fn harmonic_amplitude(t: &[f64], f: &[f64], omega: f64, t0: f64, t1: f64) -> Option<f64> {
     let period = 2.0 * std::f64::consts::PI / omega;
-    let t1 = t1.min(*t.last()?);
-    let periods = ((t1 - t0) / period + 1e-9).floor();
-    if periods < 1.0 {
-        return None;
-    }
-    let b = t0 + periods * period;
+    let (_, b) = whole_periods(t0, t1.min(*t.last()?), period)?;
     let s = integrate(t, f, t0, b, |x| (omega * x).sin());
     let c = integrate(t, f, t0, b, |x| (omega * x).cos());
-    let scale = 2.0 / (periods * period);
+    let scale = 2.0 / (b - t0);
     let amp = scale * (s * s + c * c).sqrt();
     amp.is_finite().then_some(amp)
 }

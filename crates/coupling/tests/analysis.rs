@@ -1,7 +1,7 @@
 //! The coefficient extraction against synthetic force histories, and the table formats.
 #![allow(clippy::needless_range_loop)]
 
-use coupling::fourier::{estimate, harmonic_amplitude};
+use coupling::fourier::{estimate, harmonic_amplitude, whole_periods};
 use coupling::radiation::subtract_rest;
 use coupling::table::{read_csv, write_csv};
 use coupling::wamit;
@@ -262,4 +262,19 @@ fn csv_and_wamit_tables_round_trip() {
         assert!((b.added_mass - r.added_mass).abs() < 1e-5 * r.added_mass.abs());
         assert!((b.damping - r.damping).abs() < 1e-5 * r.damping.abs());
     }
+}
+
+/// The window of a forced body's mean power (and of a first harmonic) is cut to whole
+/// periods from its start.
+#[test]
+fn the_power_window_is_cut_to_whole_periods() {
+    let t = 2.5076;
+    // a window 4.75 periods long (the default case's analysis window)
+    let (a, b) = whole_periods(7.5227, 19.4336, t).unwrap();
+    assert_eq!(a, 7.5227);
+    assert!((b - (7.5227 + 4.0 * t)).abs() < 1e-12, "{b}");
+    // an exact multiple is kept whole, despite round-off
+    let (_, b) = whole_periods(0.0, 3.0 * 0.1, 0.1).unwrap();
+    assert!((b - 0.3).abs() < 1e-12, "{b}");
+    assert!(whole_periods(1.0, 1.9, 1.0).is_none());
 }
