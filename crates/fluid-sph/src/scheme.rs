@@ -59,6 +59,9 @@ fn d_gamma() -> f64 {
 fn d_delta() -> f64 {
     0.1
 }
+fn d_boundary_viscosity() -> f64 {
+    1.0
+}
 fn d_alpha() -> f64 {
     0.01
 }
@@ -120,6 +123,14 @@ pub struct SchemeSpec {
     /// depends on viscosity [0: none].
     #[serde(default)]
     pub laminar_viscosity: f64,
+    /// Factor on both viscous terms (α and the laminar ν₀) between a fluid particle and
+    /// a boundary particle, wall or body [1: as between fluid particles]. 0 makes walls
+    /// and hull free-slip: at a run's spacing α h c₀ is a viscosity 10⁴–10⁵ times
+    /// water's, whose boundary layer on a moving hull damps it where potential flow and
+    /// a hull at full-scale Reynolds number have none (DualSPHysics calls this
+    /// `ViscoBoundFactor`).
+    #[serde(default = "d_boundary_viscosity")]
+    pub boundary_viscosity: f64,
     /// CFL number of the variable time step (eqs. 13–14) [0.2].
     #[serde(default = "d_cfl")]
     pub cfl: f64,
@@ -180,6 +191,7 @@ impl SchemeSpec {
             delta: d_delta(),
             alpha: d_alpha(),
             laminar_viscosity: 0.0,
+            boundary_viscosity: d_boundary_viscosity(),
             cfl: d_cfl(),
             fixed_dt: None,
             gravity_ramp: None,
@@ -252,6 +264,15 @@ impl SchemeSpec {
             return Err(SphError::invalid(
                 "fluid.laminar_viscosity",
                 format!("must be ≥ 0 m²/s (got {})", self.laminar_viscosity),
+            ));
+        }
+        if !(self.boundary_viscosity.is_finite() && self.boundary_viscosity >= 0.0) {
+            return Err(SphError::invalid(
+                "fluid.boundary_viscosity",
+                format!(
+                    "must be ≥ 0, a factor on the fluid–boundary viscous terms (got {})",
+                    self.boundary_viscosity
+                ),
             ));
         }
         if let Some(a) = self.shifting

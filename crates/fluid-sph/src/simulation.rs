@@ -482,6 +482,7 @@ impl Simulation {
             eta2: c.eta2 as f32,
             alpha: self.scheme.alpha as f32,
             laminar4: (4.0 * self.scheme.laminar_viscosity) as f32,
+            boundary_viscosity: self.scheme.boundary_viscosity as f32,
             diffusion: diffusion as f32,
             hydrostatic: hydrostatic as f32,
             gradient_diffusion,

@@ -103,7 +103,14 @@ fn gpu_pair_terms_equal_the_cpu_ones() {
     // with the laminar viscosity large enough to matter (ν ∇²u ~ g)
     let mut viscous = db.scheme();
     viscous.laminar_viscosity = 1e-3;
-    rates_agree(db.setup(viscous), 200, "viscous dam-break slab");
+    rates_agree(db.setup(viscous.clone()), 200, "viscous dam-break slab");
+    // both viscous terms scaled in the fluid–wall pairs
+    viscous.boundary_viscosity = 0.3;
+    rates_agree(
+        db.setup(viscous),
+        200,
+        "viscous dam-break slab, wall factor 0.3",
+    );
     // Antuono's diffusion: the host's renormalised density gradients travel to the GPU
     let mut antuono = db.scheme();
     antuono.density_diffusion = fluid_sph::DensityDiffusion::Antuono;

@@ -149,3 +149,103 @@ fn pair_forces_conserve_linear_and_angular_momentum() {
     assert!((p1[1] - p0[1]).abs() < 1e-5 * ref_mom);
     assert!((p1[2] - p0[2] + mass * g * t).abs() < 1e-5 * ref_mom);
 }
+
+/// A fluid block at rest on a plate of body particles sliding along x, without gravity:
+/// the only viscous pairs are fluid–body ones.
+fn block_on_sliding_plate(alpha: f64, boundary_viscosity: f64) -> Simulation {
+    let dx = 0.05;
+    let mut scheme = SchemeSpec::with_dx(dx);
+    scheme.gravity = 0.0;
+    scheme.sound_speed = Some(10.0);
+    scheme.alpha = alpha;
+    scheme.boundary_viscosity = boundary_viscosity;
+    let c = fluid_sph::Constants::new(&scheme, 1.0);
+    let mut parts = Particles::default();
+    let fluid = lattice([0.0; 3], [0.5, 0.5, 0.3], dx);
+    add_points(&mut parts, &fluid, Kind::Fluid, &c.eos, 0.0, 0.0, dx);
+    let mut s = 777u64;
+    for i in 0..parts.len() {
+        for a in 0..3 {
+            parts.pos[i][a] += 0.2 * dx * (rand(&mut s) - 0.5);
+        }
+    }
+    let plate = lattice([0.0, 0.0, -2.0 * dx], [0.5, 0.5, 0.0], dx);
+    let first_body = parts.len();
+    add_points(&mut parts, &plate, Kind::Body, &c.eos, 0.0, 0.0, dx);
+    for i in first_body..parts.len() {
+        parts.vel[i] = [0.3, 0.0, -0.05];
+        parts.body[i] = (i - first_body) as u32;
+    }
+    let body = LinearBody {
+        reference: plate.clone(),
+        motion: vec![],
+        projection: vec![],
+    };
+    Simulation::new(Setup {
+        scheme,
+        particles: parts,
+        water_depth: 1.0,
+        conditions: vec![],
+        damping: vec![],
+        body,
+        domain: None,
+    })
+    .unwrap()
+}
+
+/// `fluid.boundary_viscosity` scales the viscous terms of fluid–boundary pairs, from
+/// both sides alike: at 0 every particle's rate is that of α = 0 (here the only viscous
+/// pairs are fluid–body ones), and the viscous force it scales is linear in the factor
+/// and equal and opposite between fluid and body, so total momentum is kept.
+#[test]
+fn boundary_viscosity_scales_the_fluid_boundary_viscous_pairs() {
+    let rates = |alpha, f| {
+        let mut sim = block_on_sliding_plate(alpha, f);
+        let (acc, _) = sim.evaluate_rates().unwrap();
+        let p = sim.particles();
+        (acc, p.mass.clone(), p.kind.clone())
+    };
+    let (inviscid, mass, kind) = rates(0.0, 1.0);
+    let (free_slip, ..) = rates(0.1, 0.0);
+    let (full, ..) = rates(0.1, 1.0);
+    let (half, ..) = rates(0.1, 0.5);
+    let n = mass.len();
+    for i in 0..n {
+        assert_eq!(free_slip[i], inviscid[i], "particle {i}");
+    }
+    // the viscous part m Δa of each particle, and its total over the body
+    let delta = |a: &[[f32; 3]]| -> Vec<[f64; 3]> {
+        (0..n)
+            .map(|i| std::array::from_fn(|c| mass[i] * (a[i][c] - inviscid[i][c]) as f64))
+            .collect()
+    };
+    let (d1, dh) = (delta(&full), delta(&half));
+    let scale: f64 = d1.iter().map(|f| f[0].abs()).sum();
+    assert!(scale > 0.0);
+    let total: [f64; 3] = std::array::from_fn(|c| d1.iter().map(|f| f[c]).sum());
+    for c in 0..3 {
+        assert!(
+            total[c].abs() < 1e-5 * scale,
+            "viscous momentum {c}: {:e} of {scale:e}",
+            total[c]
+        );
+    }
+    let drag: f64 = (0..n)
+        .filter(|&i| kind[i] == Kind::Body)
+        .map(|i| d1[i][0])
+        .sum();
+    assert!(
+        drag < -0.1 * scale,
+        "the fluid at rest drags the plate back: {drag:e}"
+    );
+    for i in 0..n {
+        for c in 0..3 {
+            assert!(
+                (dh[i][c] - 0.5 * d1[i][c]).abs() < 1e-3 * scale / n as f64 + 1e-4 * d1[i][c].abs(),
+                "particle {i}, {c}: {} against half of {}",
+                dh[i][c],
+                d1[i][c]
+            );
+        }
+    }
+}

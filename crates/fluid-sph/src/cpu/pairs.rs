@@ -42,6 +42,8 @@ pub struct PairConstants {
     pub alpha: f32,
     /// 4 ν₀ of the laminar viscosity term, 0 without.
     pub laminar4: f32,
+    /// Factor on α and 4ν₀ in fluid–boundary pairs (`fluid.boundary_viscosity`).
+    pub boundary_viscosity: f32,
     /// 2 δ h c₀, or 0 without diffusion.
     pub diffusion: f32,
     /// ρ₀ g / c₀² for Fourtakas, 0 for Molteni and Antuono.
@@ -327,6 +329,12 @@ fn target<const L: usize, const DIFF: bool, const GRAD: bool, const VISC: bool>(
     let cell = view.cell[i];
     let mut acc = Acc::<L>::new();
     let kind = view.kind[i];
+    // the viscous terms of fluid–boundary pairs, scaled alike from both sides
+    let kb = PairConstants {
+        alpha: k.alpha * k.boundary_viscosity,
+        laminar4: k.laminar4 * k.boundary_viscosity,
+        ..*k
+    };
     for dz in -k.radius..=k.radius {
         for dy in -k.radius..=k.radius {
             let by = t.oy - dy as f32 * k.cell;
@@ -336,10 +344,10 @@ fn target<const L: usize, const DIFF: bool, const GRAD: bool, const VISC: bool>(
                 Kind::Fluid => {
                     row::<L, true, DIFF, GRAD, VISC>(view, fluid, &t, by, bz, k, &mut acc);
                     let bound = view.row(cell, dy, dz, true);
-                    row::<L, true, false, false, VISC>(view, bound, &t, by, bz, k, &mut acc);
+                    row::<L, true, false, false, VISC>(view, bound, &t, by, bz, &kb, &mut acc);
                 }
                 Kind::Body => {
-                    row::<L, true, false, false, VISC>(view, fluid, &t, by, bz, k, &mut acc)
+                    row::<L, true, false, false, VISC>(view, fluid, &t, by, bz, &kb, &mut acc)
                 }
                 Kind::Wall => {
                     row::<L, false, false, false, false>(view, fluid, &t, by, bz, k, &mut acc)

@@ -41,6 +41,7 @@ pub(crate) struct Params {
     pub(crate) cell_y: f32,
     pub(crate) periodic_y: u32,
     pub(crate) mirror: u32,
+    pub(crate) boundary_viscosity: f32,
 }
 
 impl Params {
@@ -79,6 +80,7 @@ impl Params {
             cell_y: k.cell,
             periodic_y: 0,
             mirror: 0,
+            boundary_viscosity: k.boundary_viscosity,
         }
     }
 }
@@ -435,7 +437,7 @@ mod tests {
             diffusion: Float, hydrostatic: Float, cell: Float, support2: Float,
             radius: Sint, nx: Uint, ny: Uint, nz: Uint, entries: Uint, n_real: Uint,
             row_width: Uint, gradient: Uint, rho_base: Float, radius_y: Sint, cell_y: Float,
-            periodic_y: Uint, mirror: Uint,
+            periodic_y: Uint, mirror: Uint, boundary_viscosity: Float,
         ];
         super::super::check_block(SHADER, "Params", std::mem::size_of::<Params>(), &rust);
     }

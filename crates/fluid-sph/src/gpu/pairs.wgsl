@@ -44,6 +44,8 @@ struct Params {
     periodic_y: u32,
     // bit 0: a symmetry plane at the grid's x = 0, bit 1 at y = 0 (resident state)
     mirror: u32,
+    // factor on α and 4ν₀ in fluid–boundary pairs (fluid.boundary_viscosity)
+    boundary_viscosity: f32,
 }
 
 @group(0) @binding(0) var<uniform> P: Params;
@@ -92,6 +94,7 @@ fn row(
     diff: bool,
     t_g: vec3<f32>,
     flip: vec2<f32>,
+    visc: f32,
 ) {
     for (var j = first; j < last; j++) {
         let o = posc[j];
@@ -115,12 +118,12 @@ fn row(
         (*s).cont += pr.w * fac * vdr;
         if mom {
             let mu = P.h * min(vdr, 0.0) * inv;
-            let pi = -P.alpha * (t_p.y + pr.y) * mu / (t_v.w + v.w + 2.0 * P.rho_base);
+            let pi = -visc * P.alpha * (t_p.y + pr.y) * mu / (t_v.w + v.w + 2.0 * P.rho_base);
             let coef = pr.z * (t_p.x + pr.x + pi) * fac;
             (*s).ax -= coef * rx;
             (*s).ay -= coef * ry;
             (*s).az -= coef * rz;
-            let lam = pr.z * P.laminar4 * r2 * fac * inv / (t_v.w + v.w + 2.0 * P.rho_base);
+            let lam = pr.z * visc * P.laminar4 * r2 * fac * inv / (t_v.w + v.w + 2.0 * P.rho_base);
             (*s).ax += lam * dvx;
             (*s).ay += lam * dvy;
             (*s).az += lam * dvz;
@@ -168,6 +171,12 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
     var s = Sums(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     let r = P.radius;
     let with_diff = P.diffusion != 0.0 && kind == 0u;
+    // viscous factor of this target's fluid rows: 1 for a fluid target, the
+    // fluid–boundary factor for a body target (walls sum no momentum)
+    var fluid_visc = 1.0;
+    if kind != 0u {
+        fluid_visc = P.boundary_viscosity;
+    }
     for (var dz = -r; dz <= r; dz++) {
         let z = i32(m.z) + dz;
         if z < 0 || z >= i32(P.nz) {
@@ -197,11 +206,11 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
             // fluid sources
             let fa = key_start[key(x0, yu, zu, 0u)];
             let fb = key_start[key(x1, yu, zu, 0u) + 1u];
-            row(&s, fa, fb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff, t_g, flip);
+            row(&s, fa, fb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff, t_g, flip, fluid_visc);
             if kind == 0u {
                 let ba = key_start[key(x0, yu, zu, 1u)];
                 let bb = key_start[key(x1, yu, zu, 1u) + 1u];
-                row(&s, ba, bb, t_o, t_v, t_p, by, bz, true, false, t_g, flip);
+                row(&s, ba, bb, t_o, t_v, t_p, by, bz, true, false, t_g, flip, P.boundary_viscosity);
             }
             // cells 0 … r − x − 1 seen across the plane x = 0
             let xm = r - i32(m.x) - 1;
@@ -210,11 +219,11 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
                 let mflip = vec2<f32>(-1.0, fy);
                 let ma = key_start[key(0u, yu, zu, 0u)];
                 let mb = key_start[key(xe, yu, zu, 0u) + 1u];
-                row(&s, ma, mb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff, t_g, mflip);
+                row(&s, ma, mb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff, t_g, mflip, fluid_visc);
                 if kind == 0u {
                     let na = key_start[key(0u, yu, zu, 1u)];
                     let nb = key_start[key(xe, yu, zu, 1u) + 1u];
-                    row(&s, na, nb, t_o, t_v, t_p, by, bz, true, false, t_g, mflip);
+                    row(&s, na, nb, t_o, t_v, t_p, by, bz, true, false, t_g, mflip, P.boundary_viscosity);
                 }
             }
         }
