@@ -5,6 +5,8 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+mod common;
+
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("hydroelastic-cpl-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -267,15 +269,10 @@ fn a_coupled_heave_decay_on_the_gpu_follows_the_cpu_run() {
         .unwrap()
         .replace("dx = 0.2\n", "dx = 0.25\n")
         .replace("duration = 22.0\n", "duration = 1.0\n")
-        .replace("release_time = 10.0\n", "release_time = 0.3\n")
-        // plain DBC at h = 1.3 dx, whose whole step runs on the GPU
-        .replace("h_coefficient = 2.0\nboundary = \"mdbc\"\n", "")
-        .replace("layers = 4 ", "layers = 2 ");
+        .replace("release_time = 10.0\n", "release_time = 0.3\n");
     assert!(text.contains("dx = 0.25") && text.contains("release_time = 0.3"));
-    assert!(
-        !text.contains("mdbc") && text.contains("layers = 2 "),
-        "{text}"
-    );
+    // plain DBC at h = 1.3 dx, whose whole step runs on the GPU
+    let text = common::with_plain_dbc(&text);
     let case = dir.join("decay.toml");
     std::fs::write(&case, text).unwrap();
     let history = |backend: &str| -> Vec<(f64, f64)> {

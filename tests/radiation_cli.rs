@@ -7,6 +7,8 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+mod common;
+
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
 }
@@ -112,13 +114,7 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
     // (its reference table is read relative to the case file); plain DBC at h = 1.3 dx
     // with 2 layers, three times as fast as the default's mDBC: this test is about the
     // rest run's bookkeeping
-    let fast = text
-        .replace("h_coefficient = 2.0\nboundary = \"mdbc\"\n", "")
-        .replace("layers = 4 ", "layers = 2 ");
-    assert!(
-        !fast.contains("mdbc") && fast.contains("layers = 2 "),
-        "{fast}"
-    );
+    let fast = common::with_plain_dbc(&text);
     let base = fast.split("[reference]").next().unwrap();
     let dir = temp_dir("rest-run");
     let plain = dir.join("plain.toml");
