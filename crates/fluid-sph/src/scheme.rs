@@ -131,6 +131,14 @@ pub struct SchemeSpec {
     /// `ViscoBoundFactor`).
     #[serde(default = "d_boundary_viscosity")]
     pub boundary_viscosity: f64,
+    /// Density diffusion over a fluid particle's boundary neighbours as well as its
+    /// fluid ones [false: fluid only]. Fluid-only sums are cut at walls and hull as at
+    /// the free surface, so they diffuse the dynamic pressure's gradient normal to the
+    /// hull; with mDBC the boundary densities are the fluid's own, extrapolated, and
+    /// the sum is whole (DualSPHysics's "Fourtakas full", `DensityDT = 3`). Not with
+    /// Antuono's form, whose gradients exist for fluid particles only.
+    #[serde(default)]
+    pub diffuse_with_boundary: bool,
     /// CFL number of the variable time step (eqs. 13–14) [0.2].
     #[serde(default = "d_cfl")]
     pub cfl: f64,
@@ -192,6 +200,7 @@ impl SchemeSpec {
             alpha: d_alpha(),
             laminar_viscosity: 0.0,
             boundary_viscosity: d_boundary_viscosity(),
+            diffuse_with_boundary: false,
             cfl: d_cfl(),
             fixed_dt: None,
             gravity_ramp: None,
@@ -273,6 +282,13 @@ impl SchemeSpec {
                     "must be ≥ 0, a factor on the fluid–boundary viscous terms (got {})",
                     self.boundary_viscosity
                 ),
+            ));
+        }
+        if self.diffuse_with_boundary && self.density_diffusion == DensityDiffusion::Antuono {
+            return Err(SphError::invalid(
+                "fluid.diffuse_with_boundary",
+                "cannot be used with density_diffusion = \"antuono\" (its density gradients \
+                 exist for fluid particles only); use \"fourtakas\" or \"molteni\"",
             ));
         }
         if let Some(a) = self.shifting

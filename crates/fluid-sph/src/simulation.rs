@@ -486,6 +486,7 @@ impl Simulation {
             diffusion: diffusion as f32,
             hydrostatic: hydrostatic as f32,
             gradient_diffusion,
+            diffuse_with_boundary: self.scheme.diffuse_with_boundary,
             cell: (c.kernel.support() / radius as f64) as f32,
             radius: radius as i32,
             support2: (4.0 * c.h * c.h) as f32,

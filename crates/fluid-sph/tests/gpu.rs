@@ -111,6 +111,14 @@ fn gpu_pair_terms_equal_the_cpu_ones() {
         200,
         "viscous dam-break slab, wall factor 0.3",
     );
+    // density diffusion over the fluid's wall neighbours as well
+    let mut walls = db.scheme();
+    walls.diffuse_with_boundary = true;
+    rates_agree(
+        db.setup(walls),
+        200,
+        "dam-break slab, diffusion over the walls too",
+    );
     // Antuono's diffusion: the host's renormalised density gradients travel to the GPU
     let mut antuono = db.scheme();
     antuono.density_diffusion = fluid_sph::DensityDiffusion::Antuono;

@@ -7,7 +7,7 @@
 //! Per pair (r = x_i − x_j, v = v_i − v_j, ∇_iW = r·F(r), F = (1/r) dW/dr):
 //! - continuity (eq. 6):      dρ_i/dt = ρ_i Σ_j V_j v·∇_iW
 //! - density diffusion:       + 2δ h c₀ Σ_j (ρ_j − ρ_i − ρ^H_ji) (−F) r²/(r² + η²) V_j,
-//!   fluid neighbours only; ρ^H_ji = (ρ₀ g / c₀²) (z_i − z_j) for Fourtakas et al.
+//!   fluid neighbours only (boundary ones too with `diffuse_with_boundary`); ρ^H_ji = (ρ₀ g / c₀²) (z_i − z_j) for Fourtakas et al.
 //!   (2019), the first-order form of their hydrostatic density difference, 0 for
 //!   Molteni–Colagrossi; for Antuono et al. (2010) ρ^H_ji = ½(⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·(x_j − x_i)
 //!   with the renormalised gradients of [`crate::cpu::density_gradient`];
@@ -50,6 +50,9 @@ pub struct PairConstants {
     pub hydrostatic: f32,
     /// Antuono's diffusion: the view carries renormalised density gradients.
     pub gradient_diffusion: bool,
+    /// Diffusion also over the boundary neighbours of fluid targets
+    /// (`fluid.diffuse_with_boundary`).
+    pub diffuse_with_boundary: bool,
     /// Cell side.
     pub cell: f32,
     /// Stencil half-width in cells.
@@ -344,7 +347,11 @@ fn target<const L: usize, const DIFF: bool, const GRAD: bool, const VISC: bool>(
                 Kind::Fluid => {
                     row::<L, true, DIFF, GRAD, VISC>(view, fluid, &t, by, bz, k, &mut acc);
                     let bound = view.row(cell, dy, dz, true);
-                    row::<L, true, false, false, VISC>(view, bound, &t, by, bz, &kb, &mut acc);
+                    if DIFF && k.diffuse_with_boundary {
+                        row::<L, true, true, false, VISC>(view, bound, &t, by, bz, &kb, &mut acc);
+                    } else {
+                        row::<L, true, false, false, VISC>(view, bound, &t, by, bz, &kb, &mut acc);
+                    }
                 }
                 Kind::Body => {
                     row::<L, true, false, false, VISC>(view, fluid, &t, by, bz, &kb, &mut acc)

@@ -42,6 +42,7 @@ pub(crate) struct Params {
     pub(crate) periodic_y: u32,
     pub(crate) mirror: u32,
     pub(crate) boundary_viscosity: f32,
+    pub(crate) diffuse_with_boundary: u32,
 }
 
 impl Params {
@@ -81,6 +82,7 @@ impl Params {
             periodic_y: 0,
             mirror: 0,
             boundary_viscosity: k.boundary_viscosity,
+            diffuse_with_boundary: k.diffuse_with_boundary as u32,
         }
     }
 }
@@ -437,7 +439,7 @@ mod tests {
             diffusion: Float, hydrostatic: Float, cell: Float, support2: Float,
             radius: Sint, nx: Uint, ny: Uint, nz: Uint, entries: Uint, n_real: Uint,
             row_width: Uint, gradient: Uint, rho_base: Float, radius_y: Sint, cell_y: Float,
-            periodic_y: Uint, mirror: Uint, boundary_viscosity: Float,
+            periodic_y: Uint, mirror: Uint, boundary_viscosity: Float, diffuse_with_boundary: Uint,
         ];
         super::super::check_block(SHADER, "Params", std::mem::size_of::<Params>(), &rust);
     }

@@ -1,13 +1,13 @@
 // The pair terms of the WCSPH right-hand side, one invocation per target entry of the
 // sorted view: the same gather loop as the CPU backend (cpu/pairs.rs) — continuity,
-// density diffusion (Molteni, Fourtakas or Antuono, fluid neighbours of fluid targets
-// only), momentum with Monaghan's artificial viscosity and the optional laminar
-// viscosity, and ν of eq. (13). Positions are f32 offsets from the lower corner of each
-// particle's cell, so large domains keep their accuracy. No atomics: every target sums
-// its own neighbours (deterministic). The host's view carries periodic and mirror
-// images as ghosts; the resident state has none, and the loop wraps the y cells of a
-// periodic slab and reads the cells across a symmetry plane as mirror images (offset
-// and normal velocity reversed: `flip`).
+// density diffusion (Molteni, Fourtakas or Antuono, fluid neighbours of fluid targets,
+// and boundary ones with diffuse_with_boundary), momentum with Monaghan's artificial
+// viscosity and the optional laminar viscosity, and ν of eq. (13). Positions are f32
+// offsets from the lower corner of each particle's cell, so large domains keep their
+// accuracy. No atomics: every target sums its own neighbours (deterministic). The
+// host's view carries periodic and mirror images as ghosts; the resident state has
+// none, and the loop wraps the y cells of a periodic slab and reads the cells across a
+// symmetry plane as mirror images (offset and normal velocity reversed: `flip`).
 
 struct Params {
     h: f32,
@@ -46,6 +46,8 @@ struct Params {
     mirror: u32,
     // factor on α and 4ν₀ in fluid–boundary pairs (fluid.boundary_viscosity)
     boundary_viscosity: f32,
+    // 1: density diffusion over the boundary neighbours of fluid targets as well
+    diffuse_with_boundary: u32,
 }
 
 @group(0) @binding(0) var<uniform> P: Params;
@@ -173,6 +175,7 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
     let with_diff = P.diffusion != 0.0 && kind == 0u;
     // viscous factor of this target's fluid rows: 1 for a fluid target, the
     // fluid–boundary factor for a body target (walls sum no momentum)
+    let bound_diff = with_diff && P.diffuse_with_boundary == 1u;
     var fluid_visc = 1.0;
     if kind != 0u {
         fluid_visc = P.boundary_viscosity;
@@ -210,7 +213,7 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
             if kind == 0u {
                 let ba = key_start[key(x0, yu, zu, 1u)];
                 let bb = key_start[key(x1, yu, zu, 1u) + 1u];
-                row(&s, ba, bb, t_o, t_v, t_p, by, bz, true, false, t_g, flip, P.boundary_viscosity);
+                row(&s, ba, bb, t_o, t_v, t_p, by, bz, true, bound_diff, t_g, flip, P.boundary_viscosity);
             }
             // cells 0 … r − x − 1 seen across the plane x = 0
             let xm = r - i32(m.x) - 1;
@@ -223,7 +226,7 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
                 if kind == 0u {
                     let na = key_start[key(0u, yu, zu, 1u)];
                     let nb = key_start[key(xe, yu, zu, 1u) + 1u];
-                    row(&s, na, nb, t_o, t_v, t_p, by, bz, true, false, t_g, mflip, P.boundary_viscosity);
+                    row(&s, na, nb, t_o, t_v, t_p, by, bz, true, bound_diff, t_g, mflip, P.boundary_viscosity);
                 }
             }
         }
