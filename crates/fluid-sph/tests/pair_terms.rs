@@ -64,31 +64,46 @@ fn rand(state: &mut u64) -> f64 {
     (*state >> 11) as f64 / (1u64 << 53) as f64
 }
 
+/// Fluid particles on a lattice from the origin to `hi`, each moved by up to ±0.1 dx.
+fn jittered_fluid(c: &fluid_sph::Constants, hi: [f64; 3], dx: f64, seed: &mut u64) -> Particles {
+    let mut parts = Particles::default();
+    let pts = lattice([0.0; 3], hi, dx);
+    add_points(&mut parts, &pts, Kind::Fluid, &c.eos, 0.0, 0.0, dx);
+    for p in parts.pos.iter_mut() {
+        for x in p.iter_mut() {
+            *x += 0.2 * dx * (rand(seed) - 0.5);
+        }
+    }
+    parts
+}
+
+/// A simulation of `parts` with no domain conditions or damping.
+fn simulation(scheme: SchemeSpec, particles: Particles, body: LinearBody) -> Simulation {
+    Simulation::new(Setup {
+        scheme,
+        particles,
+        water_depth: 1.0,
+        conditions: vec![],
+        damping: vec![],
+        body,
+        domain: None,
+    })
+    .unwrap()
+}
+
 fn isolated_block() -> Simulation {
     let dx = 0.05;
     let scheme = SchemeSpec::with_dx(dx);
     let c = fluid_sph::Constants::new(&scheme, 1.0);
-    let mut parts = Particles::default();
-    let pts = lattice([0.0; 3], [0.6, 0.5, 0.4], dx);
-    add_points(&mut parts, &pts, Kind::Fluid, &c.eos, 0.0, 0.0, dx);
     let mut s = 12345u64;
+    let mut parts = jittered_fluid(&c, [0.6, 0.5, 0.4], dx, &mut s);
     for i in 0..parts.len() {
         for a in 0..3 {
-            parts.pos[i][a] += 0.2 * dx * (rand(&mut s) - 0.5);
             parts.vel[i][a] = rand(&mut s) - 0.5;
         }
         parts.rho[i] = 1000.0 * (1.0 + 0.02 * (rand(&mut s) - 0.5));
     }
-    Simulation::new(Setup {
-        scheme,
-        particles: parts,
-        water_depth: 1.0,
-        conditions: vec![],
-        damping: vec![],
-        body: LinearBody::default(),
-        domain: None,
-    })
-    .unwrap()
+    simulation(scheme, parts, LinearBody::default())
 }
 
 /// The pair forces are equal and opposite and central, so an isolated block keeps its
@@ -160,15 +175,7 @@ fn block_on_sliding_plate(alpha: f64, boundary_viscosity: f64) -> Simulation {
     scheme.alpha = alpha;
     scheme.boundary_viscosity = boundary_viscosity;
     let c = fluid_sph::Constants::new(&scheme, 1.0);
-    let mut parts = Particles::default();
-    let fluid = lattice([0.0; 3], [0.5, 0.5, 0.3], dx);
-    add_points(&mut parts, &fluid, Kind::Fluid, &c.eos, 0.0, 0.0, dx);
-    let mut s = 777u64;
-    for i in 0..parts.len() {
-        for a in 0..3 {
-            parts.pos[i][a] += 0.2 * dx * (rand(&mut s) - 0.5);
-        }
-    }
+    let mut parts = jittered_fluid(&c, [0.5, 0.5, 0.3], dx, &mut 777u64);
     let plate = lattice([0.0, 0.0, -2.0 * dx], [0.5, 0.5, 0.0], dx);
     let first_body = parts.len();
     add_points(&mut parts, &plate, Kind::Body, &c.eos, 0.0, 0.0, dx);
@@ -177,20 +184,11 @@ fn block_on_sliding_plate(alpha: f64, boundary_viscosity: f64) -> Simulation {
         parts.body[i] = (i - first_body) as u32;
     }
     let body = LinearBody {
-        reference: plate.clone(),
+        reference: plate,
         motion: vec![],
         projection: vec![],
     };
-    Simulation::new(Setup {
-        scheme,
-        particles: parts,
-        water_depth: 1.0,
-        conditions: vec![],
-        damping: vec![],
-        body,
-        domain: None,
-    })
-    .unwrap()
+    simulation(scheme, parts, body)
 }
 
 /// `fluid.boundary_viscosity` scales the viscous terms of fluid–boundary pairs, from
