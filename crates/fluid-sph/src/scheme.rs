@@ -125,10 +125,10 @@ pub struct SchemeSpec {
     pub laminar_viscosity: f64,
     /// Factor on both viscous terms (α and the laminar ν₀) between a fluid particle and
     /// a boundary particle, wall or body [1: as between fluid particles]. 0 makes walls
-    /// and hull free-slip: at a run's spacing α h c₀ is a viscosity 10⁴–10⁵ times
-    /// water's, whose boundary layer on a moving hull damps it where potential flow and
-    /// a hull at full-scale Reynolds number have none (DualSPHysics calls this
-    /// `ViscoBoundFactor`).
+    /// and hull free-slip, as potential flow and a full-scale hull nearly are, where
+    /// α h c₀/8 is a viscosity 10⁴–10⁵ times water's at a run's spacing (DualSPHysics
+    /// calls this `ViscoBoundFactor`). On the default case it lowers the force damping
+    /// by less than the run's scatter (README, "The rectangle with mDBC at h = 2 dx").
     #[serde(default = "d_boundary_viscosity")]
     pub boundary_viscosity: f64,
     /// Density diffusion over a fluid particle's boundary neighbours as well as its
