@@ -7,10 +7,11 @@
 //! Per pair (r = x_i − x_j, v = v_i − v_j, ∇_iW = r·F(r), F = (1/r) dW/dr):
 //! - continuity (eq. 6):      dρ_i/dt = ρ_i Σ_j V_j v·∇_iW
 //! - density diffusion:       + 2δ h c₀ Σ_j (ρ_j − ρ_i − ρ^H_ji) (−F) r²/(r² + η²) V_j,
-//!   fluid neighbours only (boundary ones too with `diffuse_with_boundary`); ρ^H_ji = (ρ₀ g / c₀²) (z_i − z_j) for Fourtakas et al.
-//!   (2019), the first-order form of their hydrostatic density difference, 0 for
-//!   Molteni–Colagrossi; for Antuono et al. (2010) ρ^H_ji = ½(⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·(x_j − x_i)
-//!   with the renormalised gradients of [`crate::cpu::density_gradient`];
+//!   fluid neighbours only (boundary ones too with `diffuse_with_boundary`);
+//!   ρ^H_ji = (ρ₀ g / c₀²) (z_i − z_j) for Fourtakas et al. (2019), the first-order
+//!   form of their hydrostatic density difference, 0 for Molteni–Colagrossi; for
+//!   Antuono et al. (2010) ρ^H_ji = ½(⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·(x_j − x_i) with the
+//!   renormalised gradients of [`crate::cpu::density_gradient`];
 //! - momentum (eq. 7):        dv_i/dt = −Σ_j m_j (P_i/ρ_i² + P_j/ρ_j² + Π_ij) ∇_iW + g,
 //!   Π_ij = −α c̄ μ/ρ̄, μ = h min(v·r, 0)/(r² + η²) (Monaghan's artificial viscosity);
 //! - laminar viscosity (optional, Lo & Shao 2002): + Σ_j m_j 4ν₀ (r·∇_iW) v /
@@ -59,6 +60,18 @@ pub struct PairConstants {
     pub radius: i32,
     /// (2h)², the squared support radius.
     pub support2: f32,
+}
+
+impl PairConstants {
+    /// The constants of fluid–boundary pairs: α and 4ν₀ scaled by
+    /// `boundary_viscosity`, the same from the fluid's side and the body's.
+    pub fn for_boundary_pairs(&self) -> Self {
+        Self {
+            alpha: self.alpha * self.boundary_viscosity,
+            laminar4: self.laminar4 * self.boundary_viscosity,
+            ..*self
+        }
+    }
 }
 
 /// What a target's sums give.
@@ -321,23 +334,19 @@ fn sums_of<const L: usize>(t: &Target, acc: &Acc<L>, k: &PairConstants) -> PairS
     }
 }
 
-/// Sums of one target of any kind.
+/// Sums of one target of any kind; `kb` holds the constants of its fluid–boundary
+/// pairs ([`PairConstants::for_boundary_pairs`]).
 #[inline(always)]
 fn target<const L: usize, const DIFF: bool, const GRAD: bool, const VISC: bool>(
     view: &View,
     i: usize,
     k: &PairConstants,
+    kb: &PairConstants,
 ) -> PairSums {
     let t = target_of::<GRAD>(view, i);
     let cell = view.cell[i];
     let mut acc = Acc::<L>::new();
     let kind = view.kind[i];
-    // the viscous terms of fluid–boundary pairs, scaled alike from both sides
-    let kb = PairConstants {
-        alpha: k.alpha * k.boundary_viscosity,
-        laminar4: k.laminar4 * k.boundary_viscosity,
-        ..*k
-    };
     for dz in -k.radius..=k.radius {
         for dy in -k.radius..=k.radius {
             let by = t.oy - dy as f32 * k.cell;
@@ -348,13 +357,13 @@ fn target<const L: usize, const DIFF: bool, const GRAD: bool, const VISC: bool>(
                     row::<L, true, DIFF, GRAD, VISC>(view, fluid, &t, by, bz, k, &mut acc);
                     let bound = view.row(cell, dy, dz, true);
                     if DIFF && k.diffuse_with_boundary {
-                        row::<L, true, true, false, VISC>(view, bound, &t, by, bz, &kb, &mut acc);
+                        row::<L, true, true, false, VISC>(view, bound, &t, by, bz, kb, &mut acc);
                     } else {
-                        row::<L, true, false, false, VISC>(view, bound, &t, by, bz, &kb, &mut acc);
+                        row::<L, true, false, false, VISC>(view, bound, &t, by, bz, kb, &mut acc);
                     }
                 }
                 Kind::Body => {
-                    row::<L, true, false, false, VISC>(view, fluid, &t, by, bz, &kb, &mut acc)
+                    row::<L, true, false, false, VISC>(view, fluid, &t, by, bz, kb, &mut acc)
                 }
                 Kind::Wall => {
                     row::<L, false, false, false, false>(view, fluid, &t, by, bz, k, &mut acc)
@@ -375,6 +384,7 @@ fn chunk_impl(view: &View, first: usize, out: &mut [PairSums], n_real: usize, k:
     let diffusion = k.diffusion != 0.0;
     let viscous = k.laminar4 != 0.0;
     let gradient = k.gradient_diffusion;
+    let kb = &k.for_boundary_pairs();
     for (o, slot) in out.iter_mut().enumerate() {
         let i = first + o;
         if view.src[i] as usize >= n_real {
@@ -382,12 +392,12 @@ fn chunk_impl(view: &View, first: usize, out: &mut [PairSums], n_real: usize, k:
             continue;
         }
         *slot = match (diffusion, gradient, viscous) {
-            (false, _, false) => target::<LANES, false, false, false>(view, i, k),
-            (false, _, true) => target::<LANES, false, false, true>(view, i, k),
-            (true, false, false) => target::<LANES, true, false, false>(view, i, k),
-            (true, false, true) => target::<LANES, true, false, true>(view, i, k),
-            (true, true, false) => target::<LANES, true, true, false>(view, i, k),
-            (true, true, true) => target::<LANES, true, true, true>(view, i, k),
+            (false, _, false) => target::<LANES, false, false, false>(view, i, k, kb),
+            (false, _, true) => target::<LANES, false, false, true>(view, i, k, kb),
+            (true, false, false) => target::<LANES, true, false, false>(view, i, k, kb),
+            (true, false, true) => target::<LANES, true, false, true>(view, i, k, kb),
+            (true, true, false) => target::<LANES, true, true, false>(view, i, k, kb),
+            (true, true, true) => target::<LANES, true, true, true>(view, i, k, kb),
         };
     }
 }

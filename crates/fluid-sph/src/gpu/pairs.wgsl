@@ -173,12 +173,14 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
     var s = Sums(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     let r = P.radius;
     let with_diff = P.diffusion != 0.0 && kind == 0u;
-    // viscous factor of this target's fluid rows: 1 for a fluid target, the
-    // fluid–boundary factor for a body target (walls sum no momentum)
+    // diffusion over a fluid target's boundary rows
     let bound_diff = with_diff && P.diffuse_with_boundary == 1u;
-    var fluid_visc = 1.0;
+    // viscous factors of the boundary rows and of the fluid rows (1 for a fluid target,
+    // the fluid–boundary factor for a body target; walls sum no momentum)
+    let bvisc = P.boundary_viscosity;
+    var fvisc = 1.0;
     if kind != 0u {
-        fluid_visc = P.boundary_viscosity;
+        fvisc = bvisc;
     }
     for (var dz = -r; dz <= r; dz++) {
         let z = i32(m.z) + dz;
@@ -209,11 +211,11 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
             // fluid sources
             let fa = key_start[key(x0, yu, zu, 0u)];
             let fb = key_start[key(x1, yu, zu, 0u) + 1u];
-            row(&s, fa, fb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff, t_g, flip, fluid_visc);
+            row(&s, fa, fb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff, t_g, flip, fvisc);
             if kind == 0u {
                 let ba = key_start[key(x0, yu, zu, 1u)];
                 let bb = key_start[key(x1, yu, zu, 1u) + 1u];
-                row(&s, ba, bb, t_o, t_v, t_p, by, bz, true, bound_diff, t_g, flip, P.boundary_viscosity);
+                row(&s, ba, bb, t_o, t_v, t_p, by, bz, true, bound_diff, t_g, flip, bvisc);
             }
             // cells 0 … r − x − 1 seen across the plane x = 0
             let xm = r - i32(m.x) - 1;
@@ -222,11 +224,11 @@ fn pair_terms(@builtin(global_invocation_id) gid: vec3<u32>) {
                 let mflip = vec2<f32>(-1.0, fy);
                 let ma = key_start[key(0u, yu, zu, 0u)];
                 let mb = key_start[key(xe, yu, zu, 0u) + 1u];
-                row(&s, ma, mb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff, t_g, mflip, fluid_visc);
+                row(&s, ma, mb, t_o, t_v, t_p, by, bz, kind != 1u, with_diff, t_g, mflip, fvisc);
                 if kind == 0u {
                     let na = key_start[key(0u, yu, zu, 1u)];
                     let nb = key_start[key(xe, yu, zu, 1u) + 1u];
-                    row(&s, na, nb, t_o, t_v, t_p, by, bz, true, bound_diff, t_g, mflip, P.boundary_viscosity);
+                    row(&s, na, nb, t_o, t_v, t_p, by, bz, true, bound_diff, t_g, mflip, bvisc);
                 }
             }
         }
