@@ -7,13 +7,6 @@ use std::process::{Command, Output};
 
 mod common;
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hydroelastic-cpl-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 fn couple(case: &std::path::Path, out: &std::path::Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
         .arg("couple")
@@ -27,7 +20,7 @@ fn couple(case: &std::path::Path, out: &std::path::Path) -> Output {
 
 #[test]
 fn in_vacuum_every_mode_oscillates_at_its_dry_frequency() {
-    let out = temp_dir("vacuum");
+    let out = common::temp_dir("cpl", "vacuum");
     let case = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/barge-vacuum.toml");
     let o = couple(&case, &out);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -62,7 +55,7 @@ fn in_vacuum_every_mode_oscillates_at_its_dry_frequency() {
 
 #[test]
 fn bad_coupled_input_names_the_key() {
-    let dir = temp_dir("bad");
+    let dir = common::temp_dir("cpl", "bad");
     let base = std::fs::read_to_string(
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/heave-decay.toml"),
     )
@@ -107,7 +100,7 @@ fn bad_coupled_input_names_the_key() {
 
 #[test]
 fn decay_validations_refuse_bad_options_naming_them() {
-    let dir = temp_dir("validate-bad");
+    let dir = common::temp_dir("cpl", "validate-bad");
     for (which, args, key) in [
         ("heave-decay", vec!["--dx", "0.7"], "--dx"),
         ("heave-decay", vec!["--dx=-0.1"], "--dx"),
@@ -130,7 +123,7 @@ fn decay_validations_refuse_bad_options_naming_them() {
 
 #[test]
 fn check_prints_a_coupled_case_and_refuses_a_body_that_would_not_float_at_its_draft() {
-    let dir = temp_dir("check");
+    let dir = common::temp_dir("cpl", "check");
     let base_path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/heave-decay.toml");
     let check = |case: &std::path::Path| {
         Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
@@ -182,7 +175,7 @@ fn check_prints_a_coupled_case_and_refuses_a_body_that_would_not_float_at_its_dr
 /// the fluid's hydrostatic restoring C the prediction is measurably worse.
 #[test]
 fn the_barge_s_wet_2vb_frequency_matches_its_forced_run() {
-    let out = temp_dir("wet-2vb");
+    let out = common::temp_dir("cpl", "wet-2vb");
     let o = Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
         .args(["validate", "wet-2vb", "--quiet", "--out"])
         .arg(&out)
@@ -263,7 +256,7 @@ fn a_coupled_heave_decay_on_the_gpu_follows_the_cpu_run() {
         eprintln!("skipped: no GPU adapter ({e})");
         return;
     }
-    let dir = temp_dir("gpu-decay");
+    let dir = common::temp_dir("cpl", "gpu-decay");
     let base = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/heave-decay.toml");
     let text = std::fs::read_to_string(base)
         .unwrap()

@@ -1,23 +1,17 @@
 //! End-to-end tests of `hydroelastic modes` through the built binary.
 #![allow(clippy::needless_range_loop)]
 
-use std::path::PathBuf;
 use std::process::Command;
+
+mod common;
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hydroelastic-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 #[test]
 fn barge_modes_json_matches_closed_form_and_writes_files() {
-    let out = temp_dir("modes-json");
+    let out = common::temp_dir("test", "modes-json");
     let o = bin()
         .args(["modes", "cases/barge.toml", "--json", "--out"])
         .arg(&out)
@@ -65,7 +59,7 @@ fn barge_modes_json_matches_closed_form_and_writes_files() {
 }
 
 fn run_case(name: &str, text: &str) -> (bool, String) {
-    let dir = temp_dir(name);
+    let dir = common::temp_dir("test", name);
     let p = dir.join("case.toml");
     std::fs::write(&p, text).unwrap();
     let o = bin()

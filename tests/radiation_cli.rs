@@ -13,13 +13,6 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hydroelastic-rad-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 fn ok(o: &Output) -> String {
     assert!(
         o.status.success(),
@@ -32,7 +25,7 @@ fn ok(o: &Output) -> String {
 
 #[test]
 fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
-    let out = temp_dir("default");
+    let out = common::temp_dir("rad", "default");
     ok(&bin()
         .args(["sweep", "--quiet", "--out"])
         .arg(&out)
@@ -116,7 +109,7 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
     // rest run's bookkeeping
     let fast = common::with_plain_dbc(&text);
     let base = fast.split("[reference]").next().unwrap();
-    let dir = temp_dir("rest-run");
+    let dir = common::temp_dir("rad", "rest-run");
     let plain = dir.join("plain.toml");
     std::fs::write(&plain, base.replace("periods = 8", "periods = 5")).unwrap();
     let out = bin()
@@ -235,7 +228,7 @@ fn check_accepts_the_circular_section_cases() {
     }
     // a submerged circle's amplitude is bounded by the water over its top (2 m here)
     let base = std::fs::read_to_string(root.join("cases/heave-circle-submerged.toml")).unwrap();
-    let dir = temp_dir("check-submerged");
+    let dir = common::temp_dir("rad", "check-submerged");
     let case = dir.join("deep.toml");
     std::fs::write(&case, base.replace("amplitude = 0.1", "amplitude = 2.5")).unwrap();
     let out = bin().arg("check").arg(&case).output().unwrap();
@@ -255,7 +248,7 @@ fn check_warns_of_walls_thinner_than_the_kernel() {
     let base = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
     // the default case runs at h = 2 dx with 4 layers
     assert!(base.contains("h_coefficient = 2.0\n") && base.contains("layers = 4 "));
-    let dir = temp_dir("check-layers");
+    let dir = common::temp_dir("rad", "check-layers");
     for (h, layers, warned) in [
         ("1.3", "2", false),
         ("2.0", "2", true),
@@ -294,7 +287,7 @@ fn check_prints_the_jobs_and_refuses_inconsistent_cases() {
         assert!(s.contains(j), "{s}");
     }
     let base = std::fs::read_to_string(root.join("cases/barge-quick.toml")).unwrap();
-    let dir = temp_dir("check");
+    let dir = common::temp_dir("rad", "check");
     for (from, to, key) in [
         (
             "frequencies = [1.6, 1.8, 2.0]",

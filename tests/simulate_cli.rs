@@ -3,15 +3,10 @@
 //! bad input names the key.
 #![allow(clippy::needless_range_loop)]
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hydroelastic-sim-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+mod common;
 
 fn simulate(case: &Path, out: &Path, extra: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
@@ -69,7 +64,7 @@ z_range = [0.5, 1.1]
 
 #[test]
 fn resumed_run_equals_uninterrupted_run_byte_for_byte() {
-    let dir = temp_dir("resume");
+    let dir = common::temp_dir("sim", "resume");
     let full = dir.join("full.toml");
     std::fs::write(&full, tank_case(1.6, "")).unwrap();
     let o = simulate(&full, &dir.join("a"), &[]);
@@ -112,7 +107,7 @@ fn resumed_run_equals_uninterrupted_run_byte_for_byte() {
 
 #[test]
 fn resume_without_checkpoint_is_refused() {
-    let dir = temp_dir("no-ck");
+    let dir = common::temp_dir("sim", "no-ck");
     let case = dir.join("c.toml");
     std::fs::write(&case, tank_case(0.2, "")).unwrap();
     let o = simulate(&case, &dir.join("empty"), &["--resume"]);
@@ -122,7 +117,7 @@ fn resume_without_checkpoint_is_refused() {
 
 #[test]
 fn unstable_run_stops_with_where_and_when_and_keeps_outputs() {
-    let dir = temp_dir("unstable");
+    let dir = common::temp_dir("sim", "unstable");
     let case = dir.join("c.toml");
     // a fixed step 30 times the acoustic limit
     std::fs::write(&case, tank_case(2.0, "fixed_dt = 0.05")).unwrap();
@@ -145,7 +140,7 @@ fn unstable_run_stops_with_where_and_when_and_keeps_outputs() {
 
 #[test]
 fn bad_fluid_input_names_the_key() {
-    let dir = temp_dir("bad");
+    let dir = common::temp_dir("sim", "bad");
     let cases = [
         ("unknown", tank_case(1.0, "viscosity = 0.1"), "viscosity"),
         (

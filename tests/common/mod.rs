@@ -1,4 +1,19 @@
-//! Helpers shared by the end-to-end tests.
+//! Helpers shared by the end-to-end tests (each test binary uses some of them).
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+/// An empty folder `hydroelastic-<prefix>-<name>-<pid>` under the system's temporary
+/// folder, emptied first if a previous run left it.
+pub fn temp_dir(prefix: &str, name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!(
+        "hydroelastic-{prefix}-{name}-{}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
 
 /// The case text with its mDBC boundary at h = 2 dx and 4 wall layers replaced by plain
 /// DBC at h = 1.3 dx with 2 layers: about three times as fast on the CPU, and the form
