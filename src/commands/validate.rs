@@ -6,7 +6,9 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 
 use crate::progress::Progress;
-use fluid_sph::cases::{DamBreak, HydrostaticTank, KOSHIZUKA_OKA, Layout, interpolate};
+use fluid_sph::cases::{
+    DamBreak, HydrostaticTank, KOSHIZUKA_OKA, Layout, MARTIN_MOYCE, front_time_lag, interpolate,
+};
 use fluid_sph::standing_wave::{StandingWave, WaveDecay};
 use fluid_sph::{AtRest, DensityDiffusion, Kind, Simulation};
 
@@ -125,13 +127,29 @@ pub fn dam_break(
         }
     }
     progress.finish();
-    println!("{:>5} {:>8} {:>9} {:>8}", "T", "Z/L", "K&O", "diff");
+    // the lags: how much later each experiment's front reaches the run's position
+    // (a constant lag is a later start, the gate's removal, not a different speed)
+    println!(
+        "{:>5} {:>8} {:>9} {:>8} {:>11} {:>11}",
+        "T", "Z/L", "K&O", "diff", "lag K&O", "lag M&M"
+    );
     for (t, z) in &rows {
         let d = interpolate(&KOSHIZUKA_OKA, *t);
-        println!("{t:>5.2} {z:>8.3} {d:>9.3} {:>+7.1}%", 100.0 * (z - d) / d);
+        // Martin & Moyce's table starts at Z/a = 1.217
+        let mm_lag = if *z >= MARTIN_MOYCE[0].1 {
+            format!("{:+.3}", front_time_lag(&MARTIN_MOYCE, *t, *z))
+        } else {
+            "–".to_string()
+        };
+        println!(
+            "{t:>5.2} {z:>8.3} {d:>9.3} {:>+7.1}% {:>+11.3} {mm_lag:>11}",
+            100.0 * (z - d) / d,
+            front_time_lag(&KOSHIZUKA_OKA, *t, *z)
+        );
     }
     let speed = (rows[4].1 - rows[3].1) / 0.5;
-    let mm = (2.995 - 2.292) / (2.547 - 1.997);
+    let (a, b) = (MARTIN_MOYCE[2], MARTIN_MOYCE[3]);
+    let mm = (b.1 - a.1) / (b.0 - a.0);
     println!(
         "front speed T 2.0–2.5: {speed:.3} L per T; Martin & Moyce (1952) {mm:.3} ({:+.1}%)",
         100.0 * (speed - mm) / mm

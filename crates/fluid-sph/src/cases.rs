@@ -244,3 +244,51 @@ pub fn interpolate(table: &[(f64, f64)], x: f64) -> f64 {
     let (a, b) = (table[k - 1], table[k]);
     a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0)
 }
+
+/// Martin & Moyce (1952) surge front for a column a wide and 2a high (n² = 2), Z/a at
+/// T = t √(2g/a), as distributed with PySPH (`shared/reference/README.md` §2).
+pub const MARTIN_MOYCE: [(f64, f64); 8] = [
+    (0.832, 1.217),
+    (1.219, 1.474),
+    (1.997, 2.292),
+    (2.547, 2.995),
+    (3.345, 4.134),
+    (4.034, 4.944),
+    (4.418, 5.881),
+    (5.091, 6.980),
+];
+
+/// How much later than `t` the measured front of `table` (both columns increasing)
+/// reaches the position `z` a run has at `t`: T_data(z) − t, by linear interpolation
+/// of the table's inverse. Positive when the run leads the data; a constant value over
+/// time is a time lag (the experiments' gate removal), not a different front speed.
+pub fn front_time_lag(table: &[(f64, f64)], t: f64, z: f64) -> f64 {
+    let inverse: Vec<(f64, f64)> = table.iter().map(|&(a, b)| (b, a)).collect();
+    interpolate(&inverse, z) - t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A run whose front is the data's shifted 0.2 earlier in time shows a lag of 0.2
+    /// at every instant, and one that is the data shows none; a slower run lags behind
+    /// (negative). With the table's columns left unswapped (interpolating Z at Z) the
+    /// first case gives a lag of 1.525 at T = 0.5.
+    #[test]
+    fn front_time_lag_is_the_shift_between_run_and_data() {
+        let table: Vec<(f64, f64)> = (0..6)
+            .map(|k| (k as f64, 1.0 + 0.5 * (k as f64).powi(2)))
+            .collect();
+        let data = |t: f64| interpolate(&table, t);
+        for t in [0.5, 1.0, 2.0, 3.3] {
+            let lag = front_time_lag(&table, t, data(t + 0.2));
+            assert!((lag - 0.2).abs() < 1e-12, "T = {t}: lag {lag}");
+            assert!(front_time_lag(&table, t, data(t)).abs() < 1e-12);
+            assert!(front_time_lag(&table, t, data(t - 0.1)) < -0.05);
+        }
+        for &(t, z) in &MARTIN_MOYCE {
+            assert!(front_time_lag(&MARTIN_MOYCE, t, z).abs() < 1e-12);
+        }
+    }
+}
