@@ -215,6 +215,12 @@ enum Validation {
         /// Laminar viscosity ν (m²/s) for a second run; 0: none.
         #[arg(long, default_value_t = 0.0)]
         viscosity: f64,
+        /// Artificial viscosity α [the scheme's default, 0.01]; 0: none.
+        #[arg(long)]
+        alpha: Option<f64>,
+        /// Smoothing length over particle spacing, h/dx [1.3, the solver's default].
+        #[arg(long)]
+        h_coefficient: Option<f64>,
         /// No progress display.
         #[arg(long)]
         quiet: bool,
@@ -400,6 +406,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 periods,
                 diffusion,
                 viscosity,
+                alpha,
+                h_coefficient,
                 quiet,
             } => {
                 for (name, v) in [
@@ -425,7 +433,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     wavelength,
                     amplitude,
                     periods,
-                    diffusion_arg(&diffusion)?,
+                    commands::validate::WaveScheme {
+                        diffusion: diffusion_arg(&diffusion)?,
+                        alpha,
+                        h_coefficient,
+                    },
                     viscosity,
                     quiet,
                 )?;

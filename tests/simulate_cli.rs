@@ -204,3 +204,24 @@ fn dam_break_validation_refuses_a_smoothing_length_out_of_range_naming_it() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+/// `validate standing-wave --alpha` and `--h-coefficient` go through the scheme's own
+/// check, whose message names the key, before anything runs.
+#[test]
+fn standing_wave_validation_refuses_a_scheme_out_of_range_naming_it() {
+    for (arg, value, key) in [
+        ("--alpha", "-0.1", "fluid.alpha"),
+        ("--alpha", "nan", "fluid.alpha"),
+        ("--h-coefficient", "3", "fluid.h_coefficient"),
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+            .args(["validate", "standing-wave", "--quiet"])
+            .arg(format!("{arg}={value}"))
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "{arg} {value} accepted");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(key), "{arg} {value}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}

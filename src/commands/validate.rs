@@ -293,18 +293,39 @@ pub fn heave_rectangle(
 /// deep) at spacing `dx` for `periods` periods: its period against the dispersion
 /// relation and its decay as an equivalent viscosity; with a laminar viscosity ν > 0 a
 /// second run without it gives the decay the term adds, against Lamb's 2νk².
+/// The scheme choices `validate standing-wave` takes from its command line.
+#[derive(Debug, Clone, Copy)]
+pub struct WaveScheme {
+    /// Density diffusion.
+    pub diffusion: DensityDiffusion,
+    /// Artificial viscosity α [the scheme's default].
+    pub alpha: Option<f64>,
+    /// h/dx [the scheme's default].
+    pub h_coefficient: Option<f64>,
+}
+
 pub fn standing_wave(
     dx: f64,
     wavelength: f64,
     amplitude: f64,
     periods: f64,
-    diffusion: DensityDiffusion,
+    choice: WaveScheme,
     viscosity: f64,
     quiet: bool,
 ) -> Result<()> {
     let wave = StandingWave::new(dx, wavelength, amplitude);
     let mut base_scheme = fluid_sph::SchemeSpec::with_dx(wave.dx);
+    let diffusion = choice.diffusion;
     base_scheme.density_diffusion = diffusion;
+    if let Some(a) = choice.alpha {
+        base_scheme.alpha = a;
+    }
+    if let Some(c) = choice.h_coefficient {
+        base_scheme.h_coefficient = c;
+    }
+    base_scheme
+        .validate()
+        .map_err(|e| anyhow::anyhow!("the scheme of --alpha and --h-coefficient: {e}"))?;
     let g = base_scheme.gravity;
     let k = wave.wavenumber();
     let run = |nu: f64| -> Result<WaveDecay> {
@@ -323,10 +344,12 @@ pub fn standing_wave(
         Ok(decay)
     };
     println!(
-        "standing wave: λ = {wavelength} m, a = {amplitude} m, depth {} m, dx = {:.5} m (λ/dx = {:.0}, the spacing nearest --dx {dx} that fills λ), {diffusion:?} diffusion, {periods} periods after {:.2} s at rest",
+        "standing wave: λ = {wavelength} m, a = {amplitude} m, depth {} m, dx = {:.5} m (λ/dx = {:.0}, the spacing nearest --dx {dx} that fills λ), {diffusion:?} diffusion, α = {}, h = {} dx, {periods} periods after {:.2} s at rest",
         wave.depth(),
         wave.dx,
         wavelength / wave.dx,
+        base_scheme.alpha,
+        base_scheme.h_coefficient,
         wave.settle
     );
     let base = run(0.0)?;
