@@ -108,16 +108,14 @@ fn decay_validations_refuse_bad_options_naming_them() {
         ("wet-2vb", vec!["--dx", "3.0"], "--dx"),
         ("wet-2vb", vec!["--duration", "4.9"], "--duration"),
     ] {
-        let o = Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
-            .args(["validate", which, "--quiet", "--out"])
-            .arg(dir.join("out"))
-            .args(&args)
-            .output()
-            .unwrap();
-        assert!(!o.status.success(), "{args:?} accepted");
-        let err = String::from_utf8_lossy(&o.stderr);
+        let err = common::refused(
+            Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+                .args(["validate", which, "--quiet", "--out"])
+                .arg(dir.join("out"))
+                .args(&args),
+            &format!("{args:?}"),
+        );
         assert!(err.contains(key), "{args:?}: {err}");
-        assert!(!err.contains("panicked"), "{err}");
     }
 }
 

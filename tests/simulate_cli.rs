@@ -193,15 +193,13 @@ fn bad_fluid_input_names_the_key() {
 #[test]
 fn dam_break_validation_refuses_a_smoothing_length_out_of_range_naming_it() {
     for h in ["0.5", "3", "nan"] {
-        let o = Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
-            .args(["validate", "dam-break", "--quiet", "--resolution", "8"])
-            .args(["--h-coefficient", h])
-            .output()
-            .unwrap();
-        assert!(!o.status.success(), "h = {h} accepted");
-        let err = String::from_utf8_lossy(&o.stderr);
+        let err = common::refused(
+            Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+                .args(["validate", "dam-break", "--quiet", "--resolution", "8"])
+                .args(["--h-coefficient", h]),
+            &format!("h = {h}"),
+        );
         assert!(err.contains("--h-coefficient"), "{h}: {err}");
-        assert!(!err.contains("panicked"), "{err}");
     }
 }
 
@@ -214,14 +212,12 @@ fn standing_wave_validation_refuses_a_scheme_out_of_range_naming_it() {
         ("--alpha", "nan", "fluid.alpha"),
         ("--h-coefficient", "3", "fluid.h_coefficient"),
     ] {
-        let o = Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
-            .args(["validate", "standing-wave", "--quiet"])
-            .arg(format!("{arg}={value}"))
-            .output()
-            .unwrap();
-        assert!(!o.status.success(), "{arg} {value} accepted");
-        let err = String::from_utf8_lossy(&o.stderr);
+        let err = common::refused(
+            Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+                .args(["validate", "standing-wave", "--quiet"])
+                .arg(format!("{arg}={value}")),
+            &format!("{arg} {value}"),
+        );
         assert!(err.contains(key), "{arg} {value}: {err}");
-        assert!(!err.contains("panicked"), "{err}");
     }
 }

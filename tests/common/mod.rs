@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 use std::path::PathBuf;
+use std::process::Command;
 
 /// An empty folder `hydroelastic-<prefix>-<name>-<pid>` under the system's temporary
 /// folder, emptied first if a previous run left it.
@@ -28,4 +29,14 @@ pub fn with_plain_dbc(text: &str) -> String {
         "the case did not have mDBC at h = 2 dx with 4 layers:\n{plain}"
     );
     plain
+}
+
+/// Runs `cmd`, which must fail without a panic, and returns its standard error;
+/// `what` names the input in the assertion messages.
+pub fn refused(cmd: &mut Command, what: &str) -> String {
+    let o = cmd.output().unwrap();
+    assert!(!o.status.success(), "{what} accepted");
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(!err.contains("panicked"), "{what}: {err}");
+    err
 }
