@@ -289,10 +289,6 @@ pub fn heave_rectangle(
     Ok(checks)
 }
 
-/// A linear standing wave (λ = `wavelength`, amplitude `amplitude`, half a wavelength
-/// deep) at spacing `dx` for `periods` periods: its period against the dispersion
-/// relation and its decay as an equivalent viscosity; with a laminar viscosity ν > 0 a
-/// second run without it gives the decay the term adds, against Lamb's 2νk².
 /// The scheme choices `validate standing-wave` takes from its command line.
 #[derive(Debug, Clone, Copy)]
 pub struct WaveScheme {
@@ -304,6 +300,10 @@ pub struct WaveScheme {
     pub h_coefficient: Option<f64>,
 }
 
+/// A linear standing wave (λ = `wavelength`, amplitude `amplitude`, half a wavelength
+/// deep) at spacing `dx` for `periods` periods: its period against the dispersion
+/// relation and its decay as an equivalent viscosity; with a laminar viscosity ν > 0 a
+/// second run without it gives the decay the term adds, against Lamb's 2νk².
 pub fn standing_wave(
     dx: f64,
     wavelength: f64,
