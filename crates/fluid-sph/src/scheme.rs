@@ -126,7 +126,7 @@ pub struct SchemeSpec {
     /// Factor on both viscous terms (α and the laminar ν₀) between a fluid particle and
     /// a boundary particle, wall or body [1: as between fluid particles]. 0 makes walls
     /// and hull free-slip, as potential flow and a full-scale hull nearly are, where
-    /// α h c₀/8 is a viscosity 10⁴–10⁵ times water's at a run's spacing (DualSPHysics
+    /// α h c₀/10 is a viscosity 10⁴–10⁵ times water's at a run's spacing (DualSPHysics
     /// calls this `ViscoBoundFactor`). On the default case it lowers the force damping
     /// by less than the run's scatter (README, "The rectangle with mDBC at h = 2 dx").
     #[serde(default = "d_boundary_viscosity")]
