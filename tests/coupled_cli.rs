@@ -3,12 +3,12 @@
 //! `[coupled]` input names the key.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
 mod common;
 
 fn couple(case: &std::path::Path, out: &std::path::Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+    common::bin()
         .arg("couple")
         .arg(case)
         .arg("--out")
@@ -109,7 +109,7 @@ fn decay_validations_refuse_bad_options_naming_them() {
         ("wet-2vb", vec!["--duration", "4.9"], "--duration"),
     ] {
         let err = common::refused(
-            Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+            common::bin()
                 .args(["validate", which, "--quiet", "--out"])
                 .arg(dir.join("out"))
                 .args(&args),
@@ -123,13 +123,7 @@ fn decay_validations_refuse_bad_options_naming_them() {
 fn check_prints_a_coupled_case_and_refuses_a_body_that_would_not_float_at_its_draft() {
     let dir = common::temp_dir("cpl", "check");
     let base_path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/heave-decay.toml");
-    let check = |case: &std::path::Path| {
-        Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
-            .arg("check")
-            .arg(case)
-            .output()
-            .unwrap()
-    };
+    let check = |case: &std::path::Path| common::bin().arg("check").arg(case).output().unwrap();
     let o = check(&base_path);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(
@@ -174,7 +168,7 @@ fn check_prints_a_coupled_case_and_refuses_a_body_that_would_not_float_at_its_dr
 #[test]
 fn the_barge_s_wet_2vb_frequency_matches_its_forced_run() {
     let out = common::temp_dir("cpl", "wet-2vb");
-    let o = Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+    let o = common::bin()
         .args(["validate", "wet-2vb", "--quiet", "--out"])
         .arg(&out)
         .output()
@@ -268,7 +262,7 @@ fn a_coupled_heave_decay_on_the_gpu_follows_the_cpu_run() {
     std::fs::write(&case, text).unwrap();
     let history = |backend: &str| -> Vec<(f64, f64)> {
         let out = dir.join(backend);
-        let o = Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+        let o = common::bin()
             .args(["couple", "--quiet", "--backend", backend, "--out"])
             .arg(&out)
             .arg(&case)

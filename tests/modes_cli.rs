@@ -1,18 +1,12 @@
 //! End-to-end tests of `hydroelastic modes` through the built binary.
 #![allow(clippy::needless_range_loop)]
 
-use std::process::Command;
-
 mod common;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
-}
 
 #[test]
 fn barge_modes_json_matches_closed_form_and_writes_files() {
     let out = common::temp_dir("test", "modes-json");
-    let o = bin()
+    let o = common::bin()
         .args(["modes", "cases/barge.toml", "--json", "--out"])
         .arg(&out)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
@@ -62,7 +56,7 @@ fn run_case(name: &str, text: &str) -> (bool, String) {
     let dir = common::temp_dir("test", name);
     let p = dir.join("case.toml");
     std::fs::write(&p, text).unwrap();
-    let o = bin()
+    let o = common::bin()
         .args(["modes"])
         .arg(&p)
         .arg("--out")

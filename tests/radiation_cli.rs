@@ -5,13 +5,9 @@
 //! refuses inconsistent cases naming the key.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
 mod common;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
-}
 
 fn ok(o: &Output) -> String {
     assert!(
@@ -26,7 +22,7 @@ fn ok(o: &Output) -> String {
 #[test]
 fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
     let out = common::temp_dir("rad", "default");
-    ok(&bin()
+    ok(&common::bin()
         .args(["sweep", "--quiet", "--out"])
         .arg(&out)
         .output()
@@ -89,7 +85,11 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
     assert!(out.join("plots/B_heave_heave.png").exists());
     assert!(out.join("heave-w2.5057/forces.csv").exists());
     // a second sweep reads the finished job back instead of running it
-    let second = ok(&bin().args(["sweep", "--out"]).arg(&out).output().unwrap());
+    let second = ok(&common::bin()
+        .args(["sweep", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap());
     assert!(second.contains("0 to run"), "{second}");
     assert_eq!(
         std::fs::read_to_string(out.join("coefficients.csv")).unwrap(),
@@ -112,7 +112,7 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
     let dir = common::temp_dir("rad", "rest-run");
     let plain = dir.join("plain.toml");
     std::fs::write(&plain, base.replace("periods = 8", "periods = 5")).unwrap();
-    let out = bin()
+    let out = common::bin()
         .args([
             "run", "--mode", "heave", "--omega", "2.5057", "--rest", "--quiet",
         ])
@@ -133,7 +133,7 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
     )
     .unwrap();
     let out = dir.join("out");
-    ok(&bin()
+    ok(&common::bin()
         .args(["sweep", "--quiet"])
         .arg(&case)
         .arg("--out")
@@ -186,7 +186,7 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
         .unwrap()
         .modified()
         .unwrap();
-    ok(&bin()
+    ok(&common::bin()
         .args([
             "run", "--mode", "heave", "--omega", "2.5057", "--rest", "--quiet",
         ])
@@ -214,7 +214,7 @@ fn check_accepts_the_circular_section_cases() {
         ("heave-circle.toml", true),
         ("heave-circle-submerged.toml", false),
     ] {
-        let s = ok(&bin()
+        let s = ok(&common::bin()
             .arg("check")
             .arg(root.join("cases").join(case))
             .output()
@@ -231,7 +231,7 @@ fn check_accepts_the_circular_section_cases() {
     let dir = common::temp_dir("rad", "check-submerged");
     let case = dir.join("deep.toml");
     std::fs::write(&case, base.replace("amplitude = 0.1", "amplitude = 2.5")).unwrap();
-    let out = bin().arg("check").arg(&case).output().unwrap();
+    let out = common::bin().arg("check").arg(&case).output().unwrap();
     let e = String::from_utf8_lossy(&out.stderr);
     assert!(
         !out.status.success()
@@ -260,7 +260,7 @@ fn check_warns_of_walls_thinner_than_the_kernel() {
             .replace("layers = 4 ", &format!("layers = {layers} "));
         let case = dir.join(format!("h{h}-l{layers}.toml"));
         std::fs::write(&case, text).unwrap();
-        let s = ok(&bin().arg("check").arg(&case).output().unwrap());
+        let s = ok(&common::bin().arg("check").arg(&case).output().unwrap());
         assert!(s.contains("the case is consistent"), "{s}");
         assert_eq!(
             s.contains("boundary layers are thinner than the kernel's reach"),
@@ -273,7 +273,7 @@ fn check_warns_of_walls_thinner_than_the_kernel() {
 #[test]
 fn check_prints_the_jobs_and_refuses_inconsistent_cases() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let s = ok(&bin()
+    let s = ok(&common::bin()
         .arg("check")
         .arg(root.join("cases/barge-quick.toml"))
         .output()
@@ -305,7 +305,7 @@ fn check_prints_the_jobs_and_refuses_inconsistent_cases() {
         assert!(base.contains(from), "{from}");
         let case = dir.join("case.toml");
         std::fs::write(&case, base.replace(from, to)).unwrap();
-        let o = bin().arg("check").arg(&case).output().unwrap();
+        let o = common::bin().arg("check").arg(&case).output().unwrap();
         assert!(!o.status.success(), "{to} accepted");
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(key), "{to}: {err}");

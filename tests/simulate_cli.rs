@@ -4,12 +4,12 @@
 #![allow(clippy::needless_range_loop)]
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 mod common;
 
 fn simulate(case: &Path, out: &Path, extra: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+    common::bin()
         .arg("simulate")
         .arg(case)
         .arg("--out")
@@ -194,7 +194,7 @@ fn bad_fluid_input_names_the_key() {
 fn dam_break_validation_refuses_a_smoothing_length_out_of_range_naming_it() {
     for h in ["0.5", "3", "nan"] {
         let err = common::refused(
-            Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+            common::bin()
                 .args(["validate", "dam-break", "--quiet", "--resolution", "8"])
                 .args(["--h-coefficient", h]),
             &format!("h = {h}"),
@@ -213,7 +213,7 @@ fn standing_wave_validation_refuses_a_scheme_out_of_range_naming_it() {
         ("--h-coefficient", "3", "fluid.h_coefficient"),
     ] {
         let err = common::refused(
-            Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+            common::bin()
                 .args(["validate", "standing-wave", "--quiet"])
                 .arg(format!("{arg}={value}")),
             &format!("{arg} {value}"),

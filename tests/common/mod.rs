@@ -4,6 +4,11 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+/// The built `hydroelastic` binary, ready for arguments.
+pub fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_hydroelastic"))
+}
+
 /// An empty folder `hydroelastic-<prefix>-<name>-<pid>` under the system's temporary
 /// folder, emptied first if a previous run left it.
 pub fn temp_dir(prefix: &str, name: &str) -> PathBuf {
