@@ -1,8 +1,9 @@
 //! A forced-heave radiation run on the GPU backend (the whole step resident there:
 //! body placement and force projection included) gives the same generalised force
 //! history as on the CPU (within 1 % of the dynamic force), on the coarse heaving
-//! rectangle of the built-in default case (a periodic slab halved at midship). With `HYDROELASTIC_REQUIRE_GPU` set (CI) a
-//! missing adapter is a failure; without it the test says it was skipped.
+//! rectangle of the built-in default case (a periodic slab), with plain DBC and with
+//! mDBC. With `HYDROELASTIC_REQUIRE_GPU` set (CI) a missing adapter is a failure;
+//! without it the test says it was skipped.
 
 use coupling::{BoxHull, Job, RadiationRun, TankDesign};
 use fluid_sph::gpu::{Backend, GpuContext};
@@ -24,17 +25,41 @@ fn forced_heave_forces_agree_between_backends() {
         draft: 1.0,
         section: Default::default(),
     };
+    // (mode, scheme, tank layers, simulated time): plain DBC at h = 1.3 dx with 2 layers,
+    // and the radiation cases' mDBC at h = 2 dx with 4 (the ghost densities of walls and
+    // hull on the GPU too), over a shorter run
+    let mut mdbc = SchemeSpec::with_dx(0.25);
+    mdbc.boundary = fluid_sph::BoundaryModel::Mdbc;
+    mdbc.h_coefficient = 2.0;
+    for (what, mut scheme, layers, duration) in [
+        ("DBC", SchemeSpec::with_dx(0.25), 2, 1.0),
+        ("mDBC", mdbc, 4, 0.6),
+    ] {
+        scheme.density = 1000.0;
+        let (amplitude, worst) = compare(&hull, &scheme, layers, duration);
+        assert!(
+            amplitude > 100.0,
+            "{what}: the body hardly moved: {amplitude}"
+        );
+        assert!(worst < 0.01 * amplitude, "{what}: {worst} vs {amplitude}");
+    }
+}
+
+/// The heave force's dynamic amplitude over the CPU run and its largest CPU–GPU
+/// difference (N/m).
+fn compare(hull: &BoxHull, scheme: &SchemeSpec, layers: usize, duration: f64) -> (f64, f64) {
     let design = TankDesign {
         wave_zone_wavelengths: 1.0,
         damping_zone_wavelengths: 0.5,
         half: false,
+        layers,
         ..TankDesign::with_depth(5.0)
     };
     let job = Job {
         mode: "heave".into(),
         omega: 2.5057,
         amplitude: 0.1,
-        duration: Some(1.5),
+        duration: Some(duration),
         periods: None,
         ramp_periods: 0.25,
         transient_periods: 0.0,
@@ -42,9 +67,7 @@ fn forced_heave_forces_agree_between_backends() {
         tank: design,
     };
     let modes = [modes::Mode::heave(1.0)];
-    let mut scheme = SchemeSpec::with_dx(0.25);
-    scheme.density = 1000.0;
-    let run = RadiationRun::new(&job, &hull, &modes, &scheme, Some(1)).unwrap();
+    let run = RadiationRun::new(&job, hull, &modes, scheme, Some(1)).unwrap();
     let history = |backend: Backend| {
         let mut s = scheme.clone();
         s.backend = backend;
@@ -53,8 +76,7 @@ fn forced_heave_forces_agree_between_backends() {
             .unwrap();
         let mut sim = Simulation::new(setup).unwrap();
         if backend == Backend::Gpu {
-            // the periodic slab, its midship symmetry plane, the damping zones and the
-            // moving body: all on the GPU
+            // the periodic slab, the damping zones and the moving body: all on the GPU
             assert!(
                 sim.backend_name().contains("whole step"),
                 "{}",
@@ -79,9 +101,13 @@ fn forced_heave_forces_agree_between_backends() {
         .zip(&gpu)
         .fold(0.0f64, |m, (a, b)| m.max((a.1 - b.1).abs()));
     eprintln!(
-        "{} steps: dynamic force amplitude {amplitude:.1} N/m, largest CPU–GPU difference {worst:.3e} N/m",
+        "{} ({} steps): dynamic force amplitude {amplitude:.1} N/m, largest CPU–GPU difference {worst:.3e} N/m",
+        if scheme.boundary == fluid_sph::BoundaryModel::Mdbc {
+            "mDBC"
+        } else {
+            "DBC"
+        },
         cpu.len()
     );
-    assert!(amplitude > 100.0, "the body hardly moved: {amplitude}");
-    assert!(worst < 0.01 * amplitude, "{worst} vs {amplitude}");
+    (amplitude, worst)
 }

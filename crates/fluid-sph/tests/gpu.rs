@@ -409,6 +409,81 @@ fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
     );
 }
 
+/// mDBC on the resident GPU step against the CPU backend: boundary particles with ghost
+/// nodes take the fluid's density there on the GPU as on the host. The 3-D dam break
+/// (walls with edges and corners) halved by the y = 0 symmetry plane, the periodic
+/// dam-break slab, and the still tank slab halved at x = const, all with mDBC walls.
+#[test]
+fn the_whole_step_with_mdbc_follows_the_cpu_run() {
+    if !adapter_present() {
+        return;
+    }
+    let mdbc = |mut s: Setup| {
+        s.scheme.boundary = fluid_sph::BoundaryModel::Mdbc;
+        let with_ghosts = (0..s.particles.len())
+            .filter(|&i| !s.particles.kind[i].is_fluid() && s.particles.ghost[i] != [0.0; 3])
+            .count();
+        assert!(with_ghosts > 0, "no ghost nodes");
+        s
+    };
+    let db = DamBreak::koshizuka_oka(
+        8,
+        Layout::ThreeD {
+            width: 0.0912,
+            half: true,
+        },
+    );
+    whole_step_agrees(
+        &mdbc(db.setup(db.scheme())),
+        120,
+        "3-D dam break with mDBC, half with a mirror at y = 0",
+    );
+    let db = DamBreak::koshizuka_oka(20, Layout::Slab { layers: 1 });
+    whole_step_agrees(
+        &mdbc(db.setup(db.scheme())),
+        150,
+        "dam-break slab (periodic y) with mDBC",
+    );
+    let tank = HydrostaticTank::adami(0.05);
+    let mut still = tank.setup(tank.scheme());
+    // (the case builds its walls without ghost nodes: mirrored here across the water's
+    // box, the tank's inner faces)
+    let ghosts = fluid_sph::setup::wall_ghost_offsets(
+        &still.particles.pos,
+        [0.0, f64::NEG_INFINITY, 0.0],
+        [tank.width, f64::INFINITY, f64::INFINITY],
+    );
+    for (i, o) in ghosts.into_iter().enumerate() {
+        if !still.particles.kind[i].is_fluid() {
+            still.particles.ghost[i] = o;
+        }
+    }
+    let mid = 0.5 * tank.width;
+    // set moving in cells 0.4 m wide, symmetric across the plane (w = 0.2 m/s
+    // cos(2π (x − mid)/0.4 m)), so the floor's ghost nodes next to the plane see a
+    // density field curved across it, which only the mirrored fluid rows give (a
+    // linear field mDBC's interpolation reproduces with half the support missing)
+    for i in 0..still.particles.len() {
+        if still.particles.kind[i].is_fluid() {
+            let x = still.particles.pos[i][0] - mid;
+            still.particles.vel[i][2] = 0.2 * (2.0 * std::f64::consts::PI * x / 0.4).cos();
+        }
+    }
+    let p = still.particles.pos.clone();
+    still.particles.retain(|i| p[i][0] > mid);
+    still.conditions.push(fluid_sph::DomainCondition::Mirror {
+        axis: fluid_sph::Axis::X,
+        position: mid,
+        side: 1.0,
+    });
+    still.domain = None;
+    whole_step_agrees(
+        &mdbc(still),
+        100,
+        "still tank slab with mDBC, half with a mirror at x = const",
+    );
+}
+
 /// A resident GPU run that goes wrong stops with the host's message naming the step
 /// and the particle: here the domain's top is put below the column's top layer, so
 /// the first step finds those particles outside it.

@@ -3,14 +3,15 @@
 //! accuracy; densities as ρ − ρ₀), each evaluation re-bins and sorts it
 //! ([`super::sort`]), the pair kernel of the pair stage ([`super::pairs`]) sums over it,
 //! and the time step, predictor, corrector, damping zones, symmetry planes and stability
-//! checks run there too ([`super::integrate`]), as do the body's placement and force
-//! projection ([`super::body`]). Without a body a batch of steps is one submission and
+//! checks run there too ([`super::integrate`]), as do mDBC's boundary densities
+//! ([`super::mdbc`]) and the body's placement and force projection ([`super::body`]). Without a body a batch of steps is one submission and
 //! only the time steps and the flags come back; with one, each evaluation also returns
 //! the generalised forces. The host copy is brought up to date by
 //! [`GpuResident::download`]. Which cases it takes: [`unsupported`].
 
 use super::body::{BodyStage, StepArrays};
 use super::integrate::{Clock, Integrator, NONE, PairArrays, StepParams};
+use super::mdbc::MdbcStage;
 use super::pairs::{GpuPairs, Params, WORKGROUP};
 use super::sort::{Sorter, StateBuffers};
 use super::{bind, host_buffer, map_read, read_back, storage_buffer, uniform_buffer, workgroups};
@@ -112,8 +113,6 @@ pub fn unsupported(setup: &Setup) -> Option<&'static str> {
 pub fn scheme_gap(s: &SchemeSpec) -> Option<&'static str> {
     if !s.gpu_whole_step {
         Some("fluid.gpu_whole_step = false")
-    } else if s.boundary != BoundaryModel::Dbc {
-        Some("mDBC")
     } else if s.density_diffusion == DensityDiffusion::Antuono && s.delta > 0.0 {
         Some("Antuono diffusion")
     } else if s.shifting.is_some() {
@@ -250,6 +249,7 @@ pub struct GpuResident {
     pair_bind: wgpu::BindGroup,
     pair_groups: (u32, u32),
     body: Option<BodyStage>,
+    mdbc: Option<MdbcStage>,
     report: wgpu::Buffer,
     stage_clock: Option<StageClock>,
     timings: std::cell::Cell<ResidentTimings>,
@@ -448,6 +448,21 @@ impl GpuResident {
                 },
             )?)
         };
+        let mdbc = (scheme.boundary == BoundaryModel::Mdbc)
+            .then(|| {
+                MdbcStage::new(
+                    ctx,
+                    n,
+                    &grid,
+                    scheme.cells_per_support,
+                    &constants.kernel,
+                    rho0,
+                    scheme.boundary_density_floor,
+                    &state,
+                    &sorter.key_start,
+                )
+            })
+            .transpose()?;
         let outputs = body.as_ref().map_or(0, |b| b.outputs);
         let stage_clock = ctx.timestamps.then(|| StageClock {
             queries: d.create_query_set(&wgpu::QuerySetDescriptor {
@@ -475,6 +490,7 @@ impl GpuResident {
             stage_clock,
             timings: std::cell::Cell::new(ResidentTimings::default()),
             body,
+            mdbc,
             grid,
             n,
             rho0,
@@ -502,6 +518,7 @@ impl GpuResident {
     pub fn bytes_per_particle(&self) -> f64 {
         (StateBuffers::BYTES + 16 + 16 + 4 + Sorter::BYTES_PER_PARTICLE) as f64
             + Integrator::BYTES_PER_PARTICLE
+            + if self.mdbc.is_some() { 16.0 } else { 0.0 }
             + (self.grid.keys() + 1) as f64 * 4.0 / self.n as f64
     }
 
@@ -572,6 +589,9 @@ impl GpuResident {
         if let Some(b) = &self.body {
             b.set_body_of(q, &template);
         }
+        if let Some(m) = &self.mdbc {
+            m.set_ghosts(q, &template);
+        }
         self.template = template;
         Ok(())
     }
@@ -617,11 +637,14 @@ impl GpuResident {
         })
     }
 
-    /// Records one evaluation: sort, gravity ratio (at the step's start for the
-    /// `predictor`, else at its middle), properties, pairs.
+    /// Records one evaluation: sort, mDBC's boundary densities, gravity ratio (at the
+    /// step's start for the `predictor`, else at its middle), properties, pairs.
     fn encode_evaluation(&self, enc: &mut wgpu::CommandEncoder, predictor: bool) {
         self.sorter.encode(enc, &|| self.stamps(Stage::Sort));
         let mut pass = self.begin(enc, "pair terms", Stage::Pairs);
+        if let Some(m) = &self.mdbc {
+            m.encode(&mut pass);
+        }
         self.integrator.encode_gravity(&mut pass, predictor);
         self.integrator.encode_props(&mut pass);
         pass.set_pipeline(&self.pairs.pipeline);
