@@ -236,9 +236,11 @@ fn the_barge_s_wet_2vb_frequency_matches_its_forced_run() {
 
 /// A two-way coupled run on the GPU (the whole step there, the modal equations on the
 /// host fed with the generalised forces the GPU projects) follows the CPU run: the
-/// box section of `cases/heave-decay.toml`, coarsened to dx = 0.25 m and released after
-/// 0.3 s, over 1 s. With `HYDROELASTIC_REQUIRE_GPU` set (CI) a missing adapter is a
-/// failure; without it the test says it was skipped.
+/// box section of `cases/heave-decay.toml`, coarsened to dx = 0.25 m in a tank 3 m deep
+/// with half a wavelength of wave and damping zone, released after 0.2 s, over 0.6 s
+/// (on lavapipe a step with a body costs its two submissions' latency, so the step
+/// count sets this test's time). With `HYDROELASTIC_REQUIRE_GPU` set (CI) a missing
+/// adapter is a failure; without it the test says it was skipped.
 #[test]
 fn a_coupled_heave_decay_on_the_gpu_follows_the_cpu_run() {
     if let Err(e) = fluid_sph::gpu::GpuContext::new() {
@@ -253,9 +255,26 @@ fn a_coupled_heave_decay_on_the_gpu_follows_the_cpu_run() {
     let text = std::fs::read_to_string(base)
         .unwrap()
         .replace("dx = 0.2\n", "dx = 0.25\n")
-        .replace("duration = 22.0\n", "duration = 1.0\n")
-        .replace("release_time = 10.0\n", "release_time = 0.3\n");
-    assert!(text.contains("dx = 0.25") && text.contains("release_time = 0.3"));
+        .replace("duration = 22.0\n", "duration = 0.6\n")
+        .replace("release_time = 10.0\n", "release_time = 0.2\n")
+        .replace("depth = 6.0\n", "depth = 3.0\n")
+        .replace(
+            "wave_zone_wavelengths = 1.5\n",
+            "wave_zone_wavelengths = 0.5\n",
+        )
+        .replace(
+            "damping_zone_wavelengths = 1.0\n",
+            "damping_zone_wavelengths = 0.5\n",
+        );
+    for changed in [
+        "dx = 0.25",
+        "release_time = 0.2",
+        "depth = 3.0",
+        "wave_zone_wavelengths = 0.5",
+        "damping_zone_wavelengths = 0.5",
+    ] {
+        assert!(text.contains(changed), "{changed} not set in\n{text}");
+    }
     // plain DBC at h = 1.3 dx, whose whole step runs on the GPU
     let text = common::with_plain_dbc(&text);
     let case = dir.join("decay.toml");

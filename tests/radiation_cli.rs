@@ -108,10 +108,15 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
     // with 2 layers, three times as fast as the default's mDBC: this test is about the
     // rest run's bookkeeping
     let fast = common::with_plain_dbc(&text);
-    let base = fast.split("[reference]").next().unwrap();
+    // and short: a one-period ramp, half a period of transient, two periods analysed
+    let base = fast.split("[reference]").next().unwrap().replace(
+        "periods = 8\n",
+        "periods = 3.5\nramp_periods = 1.0\ntransient_periods = 0.5\n",
+    );
+    assert!(base.contains("periods = 3.5"), "{base}");
     let dir = common::temp_dir("rad", "rest-run");
     let plain = dir.join("plain.toml");
-    std::fs::write(&plain, base.replace("periods = 8", "periods = 5")).unwrap();
+    std::fs::write(&plain, &base).unwrap();
     let out = common::bin()
         .args([
             "run", "--mode", "heave", "--omega", "2.5057", "--rest", "--quiet",
@@ -129,7 +134,7 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
     let case = dir.join("rest.toml");
     std::fs::write(
         &case,
-        base.replace("periods = 8", "periods = 5\nrest_run = true"),
+        base.replace("periods = 3.5\n", "periods = 3.5\nrest_run = true\n"),
     )
     .unwrap();
     let out = dir.join("out");

@@ -605,8 +605,9 @@ fn the_whole_step_keeps_its_accuracy_1500_m_from_the_origin() {
     let mut cpu = with_backend(&near, Backend::Cpu);
     let mut gpu = with_backend(&far, Backend::Gpu);
     assert!(gpu.backend_name().contains("whole step"));
-    // (a grid of 8.6 million keys: slow on lavapipe)
-    let steps = 60;
+    // (a grid of 8.6 million keys: slow on lavapipe, so few steps; absolute f32
+    // positions would be off by 1.7e-2 dx, their rounding at 1490 m, from the first)
+    let steps = 24;
     cpu.advance(steps, &mut AtRest(0)).unwrap();
     gpu.advance(steps, &mut AtRest(0)).unwrap();
     let (pc, pg) = (cpu.particles(), gpu.particles());
