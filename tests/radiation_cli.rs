@@ -108,12 +108,20 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
     // with 2 layers, three times as fast as the default's mDBC: this test is about the
     // rest run's bookkeeping
     let fast = common::with_plain_dbc(&text);
-    // and short: a one-period ramp, half a period of transient, two periods analysed
-    let base = fast.split("[reference]").next().unwrap().replace(
-        "periods = 8\n",
-        "periods = 3.5\nramp_periods = 1.0\ntransient_periods = 0.5\n",
-    );
-    assert!(base.contains("periods = 3.5"), "{base}");
+    // and short: a one-period ramp, half a period of transient, two periods analysed,
+    // in a tank with one wavelength of wave zone (the damping zone stays one wavelength)
+    let base = fast
+        .split("[reference]")
+        .next()
+        .unwrap()
+        .replace(
+            "periods = 8\n",
+            "periods = 3.5\nramp_periods = 1.0\ntransient_periods = 0.5\n",
+        )
+        .replace("wave_zone_wavelengths = 2.0", "wave_zone_wavelengths = 1.0");
+    for changed in ["periods = 3.5", "wave_zone_wavelengths = 1.0"] {
+        assert!(base.contains(changed), "{changed} not set in\n{base}");
+    }
     let dir = common::temp_dir("rad", "rest-run");
     let plain = dir.join("plain.toml");
     std::fs::write(&plain, &base).unwrap();

@@ -312,6 +312,18 @@ fn whole_step_agrees(setup: &Setup, steps: u64, what: &str) -> Simulation {
     gpu
 }
 
+/// Keeps the half x > `mid` of a tank and puts a symmetry plane at x = mid.
+fn halve_at(tank: &mut Setup, mid: f64) {
+    let p = tank.particles.pos.clone();
+    tank.particles.retain(|i| p[i][0] > mid);
+    tank.conditions.push(fluid_sph::DomainCondition::Mirror {
+        axis: fluid_sph::Axis::X,
+        position: mid,
+        side: 1.0,
+    });
+    tank.domain = None;
+}
+
 /// The resident GPU step (binning, sort, pair terms, time step, predictor, corrector,
 /// damping zones, periodic wrap, mirror planes and checks all on the GPU) against the
 /// CPU backend: a 3-D dam break with walls (a second GPU run repeats it bit for bit,
@@ -394,14 +406,7 @@ fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
     let mut still = tank.setup(tank.scheme());
     assert!(still.scheme.gravity_ramp.is_some());
     let mid = 0.5 * tank.width;
-    let p = still.particles.pos.clone();
-    still.particles.retain(|i| p[i][0] > mid);
-    still.conditions.push(fluid_sph::DomainCondition::Mirror {
-        axis: fluid_sph::Axis::X,
-        position: mid,
-        side: 1.0,
-    });
-    still.domain = None;
+    halve_at(&mut still, mid);
     whole_step_agrees(
         &still,
         100,
@@ -469,14 +474,7 @@ fn the_whole_step_with_mdbc_follows_the_cpu_run() {
             still.particles.vel[i][2] = 0.2 * (2.0 * std::f64::consts::PI * x / 0.4).cos();
         }
     }
-    let p = still.particles.pos.clone();
-    still.particles.retain(|i| p[i][0] > mid);
-    still.conditions.push(fluid_sph::DomainCondition::Mirror {
-        axis: fluid_sph::Axis::X,
-        position: mid,
-        side: 1.0,
-    });
-    still.domain = None;
+    halve_at(&mut still, mid);
     whole_step_agrees(
         &mdbc(still),
         100,
