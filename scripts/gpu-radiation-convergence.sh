@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Issue 4's open question on a machine with a real GPU (the `device` tool): does the
+# heaving rectangle's force damping converge to potential flow as dx shrinks? Runs the
+# built-in default case (cases/default.toml: B/T = 2, ω' = 0.8, mDBC at h = 2 dx, 4
+# layers; the whole step on the GPU) at dx = T/4, T/8, T/12 and T/16, coarse to fine,
+# each job under its own time limit so that what finished is kept, and prints a' and
+# b' from the force and ζ/η at the wave probes against potential flow (a' 0.825,
+# b' 0.213, ζ/η 0.467; shared/reference/README.md §4). Measured on 2 CPU cores
+# (README, "The rectangle with mDBC at h = 2 dx"): b' 0.376 at T/4, 0.325 at T/8.
+#
+# Uses .gpu-bench/hydroelastic where scripts/gpu-bench-prepare.sh left it (carry
+# [".gpu-bench", ".gl"]), else builds. Environment: DX (the spacings, default
+# "0.25 0.125 0.08333333333333333 0.0625"), JOB_LIMIT (seconds a job, default 150),
+# BACKEND (gpu), PERIODS (8, the case's), OUT (out/gpu-radiation-convergence).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out="${OUT:-out/gpu-radiation-convergence}"
+mkdir -p "$out"
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
+if [ -d .gl ] && ls .gl/*.deb >/dev/null 2>&1; then
+  for f in .gl/*.deb; do dpkg -x "$f" /; done
+  ldconfig
+fi
+nv=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+if [ -z "${VK_DRIVER_FILES:-}" ] && [ -f "$nv" ]; then export VK_DRIVER_FILES="$nv"; fi
+if [ -x .gpu-bench/hydroelastic ]; then
+  bin=.gpu-bench/hydroelastic
+else
+  cargo build --release --bin hydroelastic 2>&1 | tail -1
+  bin=./target/release/hydroelastic
+fi
+periods="${PERIODS:-8}"
+{
+  nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv 2>/dev/null || true
+  echo "dx (m), draft/dx, particles, steps, a', b' (force), b' spread, zeta/eta at the probes, job seconds"
+  for dx in ${DX:-0.25 0.125 0.08333333333333333 0.0625}; do
+    job="$out/dx-$dx"
+    mkdir -p "$job"
+    # the case without its [reference] (read relative to cases/), at this dx and length
+    sed -e "s/^dx = 0.25$/dx = $dx/" -e "s/^periods = 8$/periods = $periods/" \
+      -e '/^\[reference\]/,$d' cases/default.toml >"$job/case.toml"
+    grep -q "^dx = $dx$" "$job/case.toml" || { echo "dx not set in $job/case.toml" >&2; exit 1; }
+    "$bin" check "$job/case.toml" | grep -E "^(heave-|on the GPU)"
+    start=$(date +%s)
+    if timeout "${JOB_LIMIT:-150}" "$bin" run "$job/case.toml" --mode heave --omega 2.5057 \
+      --backend "${BACKEND:-gpu}" --quiet --out "$job/run" >"$job/log.txt" 2>&1; then
+      python3 - "$job/run" "$dx" "$(($(date +%s) - start))" <<'EOF'
+import json, math, sys
+run, dx, secs = sys.argv[1], float(sys.argv[2]), sys.argv[3]
+r = json.load(open(f"{run}/heave-w2.5057/result.json"))
+c = r["result"]["coefficients"][0]
+rbt, s = 2000.0, math.sqrt(2.0 / 19.62)  # rho B T (kg/m), sqrt(B / 2g) (s)
+waves = " ".join(f"{w['wavelengths']} λ: {w['amplitude_ratio']:.3f}" for w in r.get("waves", []))
+print(f"{dx:.4f}, {1.0 / dx:.0f}, {r['particles']} particles, {r['steps']} steps, {c['added_mass'] / rbt:.3f}, {c['damping'] * s / rbt:.3f}, "
+      f"±{c['damping_spread'] * s / rbt:.3f}, {waves}, {secs}")
+EOF
+    else
+      echo "$dx: stopped after $(($(date +%s) - start)) s (limit or error): $(tail -n 2 "$job/log.txt" | tr '\n' ' ')"
+    fi
+  done
+} 2>&1 | tee "$out/convergence.txt"
