@@ -44,6 +44,10 @@ periods="${PERIODS:-8}"
     start=$(date +%s)
     if timeout "${JOB_LIMIT:-150}" "$bin" run "$job/case.toml" --mode heave --omega 2.5057 \
       --backend "${BACKEND:-gpu}" --quiet --out "$job/run" >"$job/log.txt" 2>&1; then
+      if ! command -v python3 >/dev/null; then
+        echo "$dx: done in $(($(date +%s) - start)) s; no python3 here: $job/run/heave-w2.5057/result.json"
+        continue
+      fi
       python3 - "$job/run" "$dx" "$(($(date +%s) - start))" <<'EOF'
 import json, math, sys
 run, dx, secs = sys.argv[1], float(sys.argv[2]), sys.argv[3]
