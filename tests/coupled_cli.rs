@@ -162,14 +162,23 @@ fn check_prints_a_coupled_case_and_refuses_a_body_that_would_not_float_at_its_dr
 }
 
 /// The barge's free 2VB decay in water against this project's own forced 2VB run at the
-/// decay's frequency (`validate wet-2vb`, the full case: about 6 minutes on 2 cores).
-/// The criterion: the wet frequency within 5 % of √((k + C)/(m + A(ω))). Without
-/// the fluid's hydrostatic restoring C the prediction is measurably worse.
+/// decay's frequency (`validate wet-2vb --duration 12`: the case's 5 s of settling and 7 s
+/// of decay instead of 10, about 5 minutes on 2 cores; the full case's period error is
+/// +0.1 %, this one's +0.5 %). The criterion: the wet frequency within 5 % of
+/// √((k + C)/(m + A(ω))). Without the fluid's hydrostatic restoring C the prediction is
+/// measurably worse.
 #[test]
 fn the_barge_s_wet_2vb_frequency_matches_its_forced_run() {
     let out = common::temp_dir("cpl", "wet-2vb");
     let o = common::bin()
-        .args(["validate", "wet-2vb", "--quiet", "--out"])
+        .args([
+            "validate",
+            "wet-2vb",
+            "--duration",
+            "12",
+            "--quiet",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();

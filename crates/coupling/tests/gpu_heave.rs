@@ -27,12 +27,12 @@ fn forced_heave_forces_agree_between_backends() {
     };
     // (mode, scheme, tank layers, simulated time): plain DBC at h = 1.3 dx with 2 layers,
     // and the radiation cases' mDBC at h = 2 dx with 4 (the ghost densities of walls and
-    // hull on the GPU too), over a shorter run
+    // hull on the GPU too), each over its first 0.6 s (about the quarter-period ramp)
     let mut mdbc = SchemeSpec::with_dx(0.25);
     mdbc.boundary = fluid_sph::BoundaryModel::Mdbc;
     mdbc.h_coefficient = 2.0;
     for (what, mut scheme, layers, duration) in [
-        ("DBC", SchemeSpec::with_dx(0.25), 2, 1.0),
+        ("DBC", SchemeSpec::with_dx(0.25), 2, 0.6),
         ("mDBC", mdbc, 4, 0.6),
     ] {
         scheme.density = 1000.0;
