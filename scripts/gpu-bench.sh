@@ -11,14 +11,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${OUT:-out/gpu-bench}"
 mkdir -p "$out"
-export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
-# carried Vulkan loader, and NVIDIA's driver manifest where the image keeps it
-if [ -d .gl ] && ls .gl/*.deb >/dev/null 2>&1; then
-  for f in .gl/*.deb; do dpkg -x "$f" /; done
-  ldconfig
-fi
-nv=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-if [ -z "${VK_DRIVER_FILES:-}" ] && [ -f "$nv" ]; then export VK_DRIVER_FILES="$nv"; fi
+# shellcheck source=scripts/device-env.sh
+source scripts/device-env.sh
 {
   nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv 2>/dev/null || true
   if [ -x .gpu-bench/hydroelastic ]; then

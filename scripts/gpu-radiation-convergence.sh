@@ -16,13 +16,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${OUT:-out/gpu-radiation-convergence}"
 mkdir -p "$out"
-export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
-if [ -d .gl ] && ls .gl/*.deb >/dev/null 2>&1; then
-  for f in .gl/*.deb; do dpkg -x "$f" /; done
-  ldconfig
-fi
-nv=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-if [ -z "${VK_DRIVER_FILES:-}" ] && [ -f "$nv" ]; then export VK_DRIVER_FILES="$nv"; fi
+# shellcheck source=scripts/device-env.sh
+source scripts/device-env.sh
 if [ -x .gpu-bench/hydroelastic ]; then
   bin=.gpu-bench/hydroelastic
 else
