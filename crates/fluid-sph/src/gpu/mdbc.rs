@@ -16,9 +16,6 @@ pub const SHADER: &str = include_str!("mdbc.wgsl");
 /// Invocations per workgroup.
 const WORKGROUP: u32 = 64;
 
-/// Storage buffers the stage binds.
-pub const STORAGE_BUFFERS: u32 = 7;
-
 /// The uniform block `MdbcParams` of the shader.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]

@@ -319,3 +319,34 @@ pub(crate) fn check_block(
         }
     }
 }
+
+/// The storage buffers each entry point of `shader` uses, as wgpu counts them against
+/// `max_storage_buffers_per_shader_stage` for a pipeline with an automatic layout (the
+/// one [`compile`] builds): the storage-space globals the entry point reaches.
+#[cfg(test)]
+pub(crate) fn storage_buffers_per_entry_point(shader: &str) -> Vec<(String, u32)> {
+    let module = naga::front::wgsl::parse_str(shader).expect("the shader parses");
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .expect("the shader validates");
+    module
+        .entry_points
+        .iter()
+        .enumerate()
+        .map(|(i, entry)| {
+            let uses = info.get_entry_point(i);
+            let storage = module
+                .global_variables
+                .iter()
+                .filter(|(handle, global)| {
+                    matches!(global.space, naga::AddressSpace::Storage { .. })
+                        && !uses[*handle].is_empty()
+                })
+                .count();
+            (entry.name.clone(), storage as u32)
+        })
+        .collect()
+}

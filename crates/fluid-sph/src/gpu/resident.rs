@@ -69,8 +69,8 @@ struct StageClock {
     stages: std::cell::RefCell<Vec<Stage>>,
 }
 
-/// Storage buffers the largest kernels bind (the pair kernel and the corrector: eight,
-/// WebGPU's default limit).
+/// Storage buffers the largest kernels bind (eight, WebGPU's default limit); the test
+/// `storage_buffer_check_covers_every_resident_kernel` counts them in the shaders.
 const STORAGE_BUFFERS_NEEDED: u32 = 8;
 
 /// Why `setup` cannot run resident on the GPU, or `None` if it can.
@@ -890,5 +890,40 @@ impl GpuResident {
             out.ghost.push(t.ghost[src]);
         }
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{body, integrate, mdbc, pairs, sort, storage_buffers_per_entry_point};
+    use super::STORAGE_BUFFERS_NEEDED;
+
+    /// The adapter check in `GpuResident::new` must name the most storage buffers any
+    /// kernel of the resident step binds, or a smaller adapter fails at pipeline creation
+    /// instead of with the check's message.
+    #[test]
+    fn storage_buffer_check_covers_every_resident_kernel() {
+        let shaders = [
+            ("sort", sort::SHADER),
+            ("pairs", pairs::SHADER),
+            ("integrate", integrate::SHADER),
+            ("body", body::SHADER),
+            ("mdbc", mdbc::SHADER),
+        ];
+        let mut most = (String::new(), 0);
+        for (file, shader) in shaders {
+            let counts = storage_buffers_per_entry_point(shader);
+            assert!(!counts.is_empty(), "{file}.wgsl has entry points");
+            for (entry, n) in counts {
+                if n > most.1 {
+                    most = (format!("{file}.wgsl {entry}"), n);
+                }
+            }
+        }
+        assert_eq!(
+            most.1, STORAGE_BUFFERS_NEEDED,
+            "the largest binding count is {} ({}); the check asks for {STORAGE_BUFFERS_NEEDED}",
+            most.1, most.0
+        );
     }
 }
