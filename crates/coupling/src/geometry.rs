@@ -157,7 +157,10 @@ pub struct TankLayout {
     pub hull_lo: [f64; 3],
     /// Upper corner of the hull box.
     pub hull_hi: [f64; 3],
-    /// Tank-frame position of the hull frame's origin (stern, centreline, keel).
+    /// Tank-frame position of the hull frame's origin (stern, centreline, keel), where
+    /// the modes' x = 0 is. For a barge the lattice hull (a whole number of spacings
+    /// long) is centred on the case's hull, so the modes' midship is the particles'
+    /// midship and rigid pitch turns about the lattice hull's centre.
     pub hull_origin: [f64; 3],
     /// Symmetry plane at y = 0.
     pub half: bool,
@@ -256,7 +259,7 @@ impl TankLayout {
             tank_hi: [l + 2.0 * side, b + side, v.depth + v.wall],
             hull_lo: [side, if design.half { 0.0 } else { -b }, keel],
             hull_hi: [side + l, b, keel + v.draft + v.freeboard],
-            hull_origin: [side, 0.0, keel],
+            hull_origin: [side + 0.5 * (l - hull.length), 0.0, keel],
             half: design.half,
             mirror_x: false,
             slab: None,
@@ -345,6 +348,21 @@ impl TankLayout {
             (1.0, 2.0 * self.hull_hi[0])
         } else {
             (self.hull_hi[0] - self.hull_lo[0], 2.0 * self.hull_hi[1])
+        }
+    }
+
+    /// Hull-frame x of the waterplane's ends, the range of [`Self::waterplane`]'s
+    /// length along the modes' axis: the lattice hull's ends for a barge (centred on
+    /// the case's hull, so they overhang it by the snap's half difference each side),
+    /// 0 to 1 for the 2-D section (per metre of length).
+    pub fn waterplane_x(&self) -> (f64, f64) {
+        if self.slab.is_some() {
+            (0.0, 1.0)
+        } else {
+            (
+                self.hull_lo[0] - self.hull_origin[0],
+                self.hull_hi[0] - self.hull_origin[0],
+            )
         }
     }
 

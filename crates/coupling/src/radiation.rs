@@ -477,15 +477,16 @@ impl RadiationRun {
         let end = duration.min(reflection_time);
         // hydrostatic restoring of the effective waterplane (lengths on the lattice);
         // the section case is per metre of length
-        let (wp_length, wp_breadth) = layout.waterplane();
+        let (_, wp_breadth) = layout.waterplane();
+        let (wp_start, wp_end) = layout.waterplane_x();
         let c = modes::restoring_matrix(
             modes,
             modes[r].length,
             scheme.density,
             g,
             &|_| wp_breadth,
-            0.0,
-            wp_length,
+            wp_start,
+            wp_end,
             &[],
         );
         Ok(Self {
