@@ -5,9 +5,9 @@
 //!   update with damping zones, periodic y, symmetry planes and the stability checks
 //!   ([`integrate`]), mDBC's boundary densities ([`mdbc`]), the body's placement and
 //!   force projection ([`body`]) — for DBC and mDBC without particle shifting or
-//!   Antuono diffusion ([`resident::unsupported`]). Particles stay on the GPU: a batch of steps without
-//!   a body reads back only the time steps and the flags; with a body, each evaluation
-//!   reads back the generalised forces the driver needs.
+//!   Antuono diffusion ([`resident::unsupported`]). Particles stay on the GPU: a batch
+//!   of steps without a body reads back only the time steps and the flags; with a body,
+//!   each evaluation reads back the generalised forces the driver needs.
 //! * pair stage: for every other case the host builds the sorted view (cells, ghosts)
 //!   and integrates, exactly as for the CPU backend, and the GPU evaluates the same
 //!   pair sums over the same view. The pass is labelled and, where the adapter has

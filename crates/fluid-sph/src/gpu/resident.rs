@@ -4,10 +4,11 @@
 //! ([`super::sort`]), the pair kernel of the pair stage ([`super::pairs`]) sums over it,
 //! and the time step, predictor, corrector, damping zones, symmetry planes and stability
 //! checks run there too ([`super::integrate`]), as do mDBC's boundary densities
-//! ([`super::mdbc`]) and the body's placement and force projection ([`super::body`]). Without a body a batch of steps is one submission and
-//! only the time steps and the flags come back; with one, each evaluation also returns
-//! the generalised forces. The host copy is brought up to date by
-//! [`GpuResident::download`]. Which cases it takes: [`unsupported`].
+//! ([`super::mdbc`]) and the body's placement and force projection ([`super::body`]).
+//! Without a body a batch of steps is one submission and only the time steps and the
+//! flags come back; with one, each evaluation also returns the generalised forces. The
+//! host copy is brought up to date by [`GpuResident::download`]. Which cases it takes:
+//! [`unsupported`].
 
 use super::body::{BodyStage, StepArrays};
 use super::integrate::{Clock, Integrator, NONE, PairArrays, StepParams};
