@@ -342,13 +342,15 @@ impl TankLayout {
     /// particles make it: the whole hull's for a barge (halved or not), and per metre
     /// of length for the 2-D section (a slab whose x = 0 is the midship mirror).
     pub fn waterplane(&self) -> (f64, f64) {
-        if self.is_submerged_circle() {
-            (1.0, 0.0)
+        let (start, end) = self.waterplane_x();
+        let breadth = if self.is_submerged_circle() {
+            0.0
         } else if self.slab.is_some() {
-            (1.0, 2.0 * self.hull_hi[0])
+            2.0 * self.hull_hi[0]
         } else {
-            (self.hull_hi[0] - self.hull_lo[0], 2.0 * self.hull_hi[1])
-        }
+            2.0 * self.hull_hi[1]
+        };
+        (end - start, breadth)
     }
 
     /// Hull-frame x of the waterplane's ends, the range of [`Self::waterplane`]'s
