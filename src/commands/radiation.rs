@@ -769,13 +769,27 @@ pub(crate) struct RunEstimate {
     /// Host memory (bytes): 272 per particle, measured on the bench.
     pub memory: f64,
     /// Run time (s) at the measured rate of the layout on 2 cores
-    /// ([`SLAB_PARTICLE_STEPS_PER_SECOND`], [`PARTICLE_STEPS_PER_SECOND`]).
+    /// ([`SLAB_PARTICLE_STEPS_PER_SECOND`], [`three_d_particle_steps_per_second`]).
     pub seconds: f64,
 }
 
-/// Particle-steps per second of a 3-D tank on this project's 2-core machine: the
-/// bench's dam break (README, "Speed"); the coarse barge runs at 7.1e5.
+/// Particle-steps per second of a 3-D tank at h = 1.3 dx on this project's 2-core
+/// machine: the bench's dam break (README, "Speed"); the coarse barge runs at 7.1e5.
+/// At a larger h the rate falls as the kernel's neighbour volume grows: see
+/// [`three_d_particle_steps_per_second`].
 pub(crate) const PARTICLE_STEPS_PER_SECOND: f64 = 8e5;
+
+/// The h/dx at which [`PARTICLE_STEPS_PER_SECOND`] was measured.
+const REFERENCE_H_COEFFICIENT: f64 = 1.3;
+
+/// The 3-D rate at `h_coefficient`: [`PARTICLE_STEPS_PER_SECOND`] times
+/// (1.3/(h/dx))³, the inverse of the neighbour count's growth (never above the 1.3 dx
+/// rate: a smaller kernel is not assumed faster). Measured: the coarse barge with mDBC
+/// at h = 2 dx (58,824 particles, 4,376 steps in 1,410 s) ran at 1.83e5, against the
+/// 2.2e5 this gives and the 7.1e5 of the same tank with DBC at 1.3 dx.
+pub(crate) fn three_d_particle_steps_per_second(h_coefficient: f64) -> f64 {
+    PARTICLE_STEPS_PER_SECOND * (REFERENCE_H_COEFFICIENT / h_coefficient).min(1.0).powi(3)
+}
 
 /// Particle-steps per second of a quasi-2-D periodic slab on the same machine, a
 /// third of a 3-D tank's: every particle of a slab one spacing wide has its periodic
@@ -809,7 +823,7 @@ impl RunEstimate {
                 / if slab {
                     SLAB_PARTICLE_STEPS_PER_SECOND
                 } else {
-                    PARTICLE_STEPS_PER_SECOND
+                    three_d_particle_steps_per_second(scheme.h_coefficient)
                 },
         }
     }
@@ -989,5 +1003,27 @@ pub fn check(case: &Case) -> Result<()> {
         Ok(())
     } else {
         bail!("the case is inconsistent:\n  {}", problems.join("\n  "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The 3-D estimate at h = 2 dx against the coarse barge's measured rate with mDBC
+    /// at 2 dx (1.83e5 particle-steps/s on 2 cores; README, "The barge, coarse"): the
+    /// flat 8e5 of the 1.3 dx bench was 4.4 times too fast there.
+    #[test]
+    fn three_d_rate_at_two_dx_is_near_the_coarse_barge_measurement() {
+        let measured = 58_824.0 * 4_376.0 / 1_410.0;
+        let estimate = three_d_particle_steps_per_second(2.0);
+        assert!(
+            (estimate / measured - 1.0).abs() < 0.25,
+            "estimate {estimate:.3e} against measured {measured:.3e}"
+        );
+        assert_eq!(
+            three_d_particle_steps_per_second(REFERENCE_H_COEFFICIENT),
+            PARTICLE_STEPS_PER_SECOND
+        );
     }
 }
