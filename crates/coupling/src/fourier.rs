@@ -10,7 +10,8 @@
 //! F integrates to zero over a period, but the hydrostatic restoring force −C q, in
 //! phase with sin ωt, would add C/ω² to A: it must be removed before the analysis. A
 //! linear drift of F within a window would leak into A; each window is therefore fitted
-//! with a constant and a trend as well (see [`window_coefficients`]).
+//! with a constant, a trend and the second harmonic as well (see
+//! [`window_coefficients`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -43,12 +44,33 @@ fn integrate(t: &[f64], f: &[f64], a: f64, b: f64, g: impl Fn(f64) -> f64) -> f6
         .sum()
 }
 
+/// The window fit's basis: 1, t − t_c, sin ωt, cos ωt, sin 2ωt, cos 2ωt.
+const WINDOW_BASIS: usize = 6;
+
+/// Basis function `j` of the window fit at time `x` ([`WINDOW_BASIS`]).
+fn window_basis(j: usize, x: f64, omega: f64, centre: f64) -> f64 {
+    match j {
+        0 => 1.0,
+        1 => x - centre,
+        2 => (omega * x).sin(),
+        3 => (omega * x).cos(),
+        4 => (2.0 * omega * x).sin(),
+        _ => (2.0 * omega * x).cos(),
+    }
+}
+
 /// A and B from the one-period window centred at `centre`.
 ///
-/// The window's force is fitted by least squares with a + d (t − t_c) + s sin ωt +
-/// c cos ωt, so a constant and a linear drift (a settling static force, a slow seiche)
-/// are removed with it; then A = s / (ω² q_a) and B = −c / (ω q_a). For a force without
-/// a trend the fitted d is zero and this is exactly the Fourier formula
+/// The window's force is fitted by least squares with a + d (t − t_c) + s₁ sin ωt +
+/// c₁ cos ωt + s₂ sin 2ωt + c₂ cos 2ωt, so a constant and a linear drift (a settling
+/// static force, a slow seiche) are removed with it; then A = s₁ / (ω² q_a) and
+/// B = −c₁ / (ω q_a). The second harmonic is in the fit because the trend is not
+/// orthogonal to it over one period: without it, the 2ω force that a quadratic
+/// response gives (the heave force of pitch motion, say) would leak through the trend
+/// into A and B by an amount that changes with the window's phase. The normal
+/// equations are formed with the same quadrature as the force's projections, so a
+/// force made of the basis functions is recovered to round-off on any sampling. For a
+/// force without a trend or second harmonic this is the Fourier formula
 /// A = 2/(T ω² q_a) ∫ F sin ωt dt, B = −2/(T ω q_a) ∫ F cos ωt dt.
 pub fn window_coefficients(
     t: &[f64],
@@ -59,23 +81,27 @@ pub fn window_coefficients(
 ) -> (f64, f64) {
     let period = 2.0 * std::f64::consts::PI / omega;
     let (a, b) = (centre - 0.5 * period, centre + 0.5 * period);
-    let r_s = integrate(t, f, a, b, |x| (omega * x).sin());
-    let r_c = integrate(t, f, a, b, |x| (omega * x).cos());
-    let r_t = integrate(t, f, a, b, |x| x - centre);
-    // Gram matrix of (t − t_c, sin, cos) over one period (the constant is orthogonal
-    // to all three): ∫τ² = T³/12, ∫sin² = ∫cos² = T/2, ∫τ sin = T cos(ωt_c)/ω,
-    // ∫τ cos = −T sin(ωt_c)/ω, ∫sin cos = 0.
-    let tt = period;
-    let p = tt * (omega * centre).cos() / omega;
-    let q = -tt * (omega * centre).sin() / omega;
-    let d =
-        (r_t - 2.0 / tt * (p * r_s + q * r_c)) / (tt.powi(3) / 12.0 - 2.0 * (p * p + q * q) / tt);
-    let sin_coef = 2.0 / tt * (r_s - p * d);
-    let cos_coef = 2.0 / tt * (r_c - q * d);
-    (
-        sin_coef / (omega * omega * amplitude),
-        -cos_coef / (omega * amplitude),
-    )
+    // the window's samples and one either side (its ends are interpolated)
+    let lo = t.partition_point(|&x| x < a).saturating_sub(1);
+    let hi = (t.partition_point(|&x| x <= b) + 1).min(t.len());
+    let (ts, fs) = (&t[lo..hi], &f[lo..hi]);
+    let basis = |j: usize, x: f64| window_basis(j, x, omega, centre);
+    // project(v, k) = ∫ v g_k dt, linear in the samples of v
+    let project = |v: &[f64], k: usize| integrate(ts, v, a, b, |x| basis(k, x));
+    let samples: Vec<Vec<f64>> = (0..WINDOW_BASIS)
+        .map(|j| ts.iter().map(|&x| basis(j, x)).collect())
+        .collect();
+    let normal = nalgebra::SMatrix::<f64, WINDOW_BASIS, WINDOW_BASIS>::from_fn(|k, j| {
+        project(&samples[j], k)
+    });
+    let rhs = nalgebra::SVector::<f64, WINDOW_BASIS>::from_fn(|k, _| project(fs, k));
+    match normal.lu().solve(&rhs) {
+        Some(c) => (
+            c[2] / (omega * omega * amplitude),
+            -c[3] / (omega * amplitude),
+        ),
+        None => (f64::NAN, f64::NAN),
+    }
 }
 
 /// Coefficients over a steady interval: the mean over one-period windows stepped by a

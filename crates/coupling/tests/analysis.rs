@@ -102,6 +102,40 @@ fn recovers_added_mass_and_damping_from_a_synthetic_force() {
     assert!((amp - 0.37).abs() < 1e-6);
 }
 
+/// A force with a second harmonic as large as the first (the heave force of pitch
+/// motion is quadratic in the motion) and a drift: every one-period window gives A and
+/// B to 1e-6. The trend that each window fits is not orthogonal to sin 2ωt and cos 2ωt
+/// over one period, so a fit without the second harmonic leaks it into A and B by
+/// about 0.8 of its amplitude, differently in each window.
+#[test]
+fn a_second_harmonic_does_not_leak_into_the_windows() {
+    let (a, b) = (2.9e6, 1.1e6);
+    let (omega, qa) = (1.2, 0.2);
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let t = uneven_times(period, 12.0, 2000.0, 11);
+    let first = a * omega * omega * qa;
+    let drift = 0.05 * first / period;
+    let f: Vec<f64> = t
+        .iter()
+        .map(|&ti| {
+            first * (omega * ti).sin() - b * omega * qa * (omega * ti).cos()
+                + 0.8 * first * (2.0 * omega * ti + 0.7).sin()
+                + drift * ti
+                + 4.1e7
+        })
+        .collect();
+    let e = estimate(&t, &f, omega, qa, 1.0 * period, 11.0 * period).unwrap();
+    assert!(e.windows >= 30, "{} windows", e.windows);
+    assert!((e.added_mass - a).abs() < 1e-6 * a, "A = {}", e.added_mass);
+    assert!((e.damping - b).abs() < 1e-6 * b, "B = {}", e.damping);
+    assert!(
+        e.added_mass_spread < 1e-6 * a && e.damping_spread < 1e-6 * b,
+        "window spreads {} and {}",
+        e.added_mass_spread,
+        e.damping_spread
+    );
+}
+
 /// A tank whose hull force rings after its hydrostatic start (a slow oscillation of a
 /// few per cent of the buoyancy, as the submerged circle's, which each window's trend
 /// fit mostly removes, and a decaying tank mode near the forcing frequency, which it
