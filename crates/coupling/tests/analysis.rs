@@ -106,7 +106,7 @@ fn recovers_added_mass_and_damping_from_a_synthetic_force() {
 /// motion is quadratic in the motion) and a drift: every one-period window gives A and
 /// B to 1e-6. The trend that each window fits is not orthogonal to sin 2ωt and cos 2ωt
 /// over one period, so a fit without the second harmonic leaks it into A and B by
-/// about 0.8 of its amplitude, differently in each window.
+/// 0.59 of its amplitude, at a phase that turns from window to window.
 #[test]
 fn a_second_harmonic_does_not_leak_into_the_windows() {
     let (a, b) = (2.9e6, 1.1e6);
