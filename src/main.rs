@@ -125,6 +125,10 @@ enum Command {
         /// Jobs run at once, as child processes sharing the cores [1].
         #[arg(long, default_value_t = 1)]
         jobs: usize,
+        /// Analyse the finished jobs again from their forces.csv with this build's
+        /// analysis (after a change to it) instead of reading their result.json.
+        #[arg(long)]
+        reanalyse: bool,
         /// No progress display.
         #[arg(long)]
         quiet: bool,
@@ -360,6 +364,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             case,
             out,
             jobs,
+            reanalyse,
             quiet,
             threads,
         } => {
@@ -376,7 +381,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             if case.is_none() {
                 builtin::attach_reference(&mut loaded, &out)?;
             }
-            commands::radiation::sweep(&loaded, case.as_deref(), &out, jobs, quiet)?;
+            commands::radiation::sweep(&loaded, case.as_deref(), &out, jobs, reanalyse, quiet)?;
         }
         Command::Couple { case, run } => {
             let (case, out) = prepare_run(&case, &run, &backend)?;

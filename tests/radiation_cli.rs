@@ -215,6 +215,76 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
             .unwrap(),
         stamp
     );
+    reanalyse_finished_jobs(&case, &out);
+}
+
+/// `sweep --reanalyse` on the finished sweep of `case` in `out` (a case with a rest
+/// run): a result written by an older analysis is flagged and read back as it stands by
+/// a plain sweep, and recomputed from the job's force history, without simulating, by
+/// `--reanalyse`, which refuses a case that no longer lays the job out as it ran.
+fn reanalyse_finished_jobs(case: &std::path::Path, out: &std::path::Path) {
+    let sweep = |extra: &[&str], case: &std::path::Path| {
+        common::bin()
+            .args(["sweep", "--quiet"])
+            .args(extra)
+            .arg(case)
+            .arg("--out")
+            .arg(out)
+            .output()
+            .unwrap()
+    };
+    let table = || std::fs::read_to_string(out.join("coefficients.csv")).unwrap();
+    let added_mass = |csv: &str| -> f64 {
+        let row = csv.lines().nth(1).unwrap();
+        row.split(',').nth(3).unwrap().parse().unwrap()
+    };
+    let analysed = table();
+    let a = added_mass(&analysed);
+    let job = out.join("heave-w2.5057");
+    let stamp = |f: &str| std::fs::metadata(job.join(f)).unwrap().modified().unwrap();
+    let forces_written = stamp("forces.csv");
+    // an older analysis's result: no revision recorded, another added mass
+    let path = job.join("result.json");
+    let mut report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert!(report["analysis"].as_u64().unwrap() >= 1, "{report}");
+    report.as_object_mut().unwrap().remove("analysis");
+    report["result"]["coefficients"][0]["added_mass"] = serde_json::json!(2.0 * a);
+    std::fs::write(&path, report.to_string()).unwrap();
+    let plain = sweep(&[], case);
+    let warning = String::from_utf8_lossy(&plain.stderr).into_owned();
+    ok(&plain);
+    assert!(
+        warning.contains("older revision") && warning.contains("heave-w2.5057"),
+        "{warning}"
+    );
+    assert_eq!(added_mass(&table()), 2.0 * a);
+    let again = sweep(&["--reanalyse"], case);
+    let e = String::from_utf8_lossy(&again.stderr).into_owned();
+    ok(&again);
+    assert!(!e.contains("older revision"), "{e}");
+    assert_eq!(table(), analysed);
+    assert_eq!(
+        stamp("forces.csv"),
+        forces_written,
+        "the job was simulated again"
+    );
+    // the same job in a deeper tank is not the job that ran
+    let text = std::fs::read_to_string(case).unwrap();
+    let deeper = text.replace(
+        "[radiation.tank]\ndepth = 5.0",
+        "[radiation.tank]\ndepth = 6.0",
+    );
+    assert_ne!(deeper, text);
+    let other = out.join("deeper.toml");
+    std::fs::write(&other, deeper).unwrap();
+    let refused = sweep(&["--reanalyse"], &other);
+    let e = String::from_utf8_lossy(&refused.stderr).into_owned();
+    assert!(
+        !refused.status.success() && e.contains("heave-w2.5057") && e.contains("tank.depth = 5"),
+        "{e}"
+    );
+    assert_eq!(table(), analysed);
 }
 
 /// The circular section's case passes `check`, which lays out its rings and counts them.

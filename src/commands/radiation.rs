@@ -18,7 +18,7 @@ use crate::commands::simulate::crossed;
 use crate::plot::{Chart, Series, Style, write_chart};
 use crate::radiation_case::RadiationCase;
 use crate::runner::{RunPlan, Runner, SavedDriver};
-use coupling::fourier::{harmonic_amplitude, whole_periods};
+use coupling::fourier::{ANALYSIS_REVISION, harmonic_amplitude, whole_periods};
 use coupling::{Coefficient, ForceHistory, ForcedMotion, Job, JobResult, RadiationRun};
 use fluid_sph::Simulation;
 
@@ -55,6 +55,11 @@ pub struct JobReport {
     /// The rest run whose force history was subtracted (`radiation.rest_run`).
     #[serde(default)]
     pub rest_run: Option<String>,
+    /// The revision of the analysis that computed `result`
+    /// ([`coupling::fourier::ANALYSIS_REVISION`]; 0 in results written before it was
+    /// recorded).
+    #[serde(default)]
+    pub analysis: u32,
 }
 
 /// Mean powers over the steady window, whole body (per metre for a slab): what the
@@ -102,6 +107,14 @@ fn history_from_rows(rows: &[Vec<f64>], path: &Path, modes: usize) -> Result<For
         }
     }
     Ok(h)
+}
+
+/// The columns of `forces.csv`: time, q, q̇ and the force projected on each of the
+/// case's modes, in the case's order.
+fn force_header(rc: &RadiationCase) -> Vec<String> {
+    let mut header = vec!["time".to_string(), "q".into(), "qdot".into()];
+    header.extend(rc.modes.iter().map(|m| format!("F_{}", m.name)));
+    header
 }
 
 /// All rows of a CSV file of numbers.
@@ -246,11 +259,8 @@ fn simulate_job(
         .map_err(anyhow::Error::from)?;
     let mut sim = Simulation::new(setup).map_err(anyhow::Error::from)?;
     let mut driver = run.motion;
-    let names: Vec<String> = rc.modes.iter().map(|m| m.name.clone()).collect();
-    let mut header = vec!["time".to_string(), "q".into(), "qdot".into()];
-    header.extend(names.iter().map(|n| format!("F_{n}")));
     let probes: Vec<f64> = rc.spec.wave_probes.clone();
-    let mut series = vec![("forces.csv", header)];
+    let mut series = vec![("forces.csv", force_header(rc))];
     if !probes.is_empty() {
         let mut wh = vec!["time".to_string()];
         wh.extend(probes.iter().map(|d| format!("eta_{d}lambda")));
@@ -362,14 +372,32 @@ pub fn run_job(
     } else {
         None
     };
+    let sim = simulate_job(rc, &run, &job_dir(out, job), resume, quiet)?;
+    let report = analyse_job(rc, &run, out, sim, rest.as_ref())?;
+    if !quiet {
+        print_report(&report);
+    }
+    Ok(report)
+}
+
+/// Analyses a simulated job from the files in its folder (`forces.csv`, `energy.csv`,
+/// `waves.csv`), less the rest run's force history where given, and writes
+/// `result.json`.
+fn analyse_job(
+    rc: &RadiationCase,
+    run: &RadiationRun,
+    out: &Path,
+    sim: Simulated,
+    rest: Option<&ForceHistory>,
+) -> Result<JobReport> {
+    let job = &run.job;
     let dir = job_dir(out, job);
-    let sim = simulate_job(rc, &run, &dir, resume, quiet)?;
     let names: Vec<String> = rc.modes.iter().map(|m| m.name.clone()).collect();
     let probes: Vec<f64> = rc.spec.wave_probes.clone();
     let forces_csv = dir.join("forces.csv");
     let force_rows = read_rows(&forces_csv)?;
     let mut history = history_from_rows(&force_rows, &forces_csv, names.len())?;
-    if let Some(rest) = &rest {
+    if let Some(rest) = rest {
         history = coupling::radiation::subtract_rest(&history, rest)
             .with_context(|| format!("{}: subtracting {}", job.folder(), job.rest_folder()))?;
     }
@@ -377,13 +405,13 @@ pub fn run_job(
     let waves = if probes.is_empty() {
         Vec::new()
     } else {
-        wave_readings(&run, rc, &dir, &probes)?
+        wave_readings(run, rc, &dir, &probes)?
     };
     let forced = names
         .iter()
         .position(|m| *m == job.mode)
         .context("the forced mode is not among the case's modes")?;
-    let energy = Some(energy_budget(&run, &dir, &force_rows, forced)?);
+    let energy = Some(energy_budget(run, &dir, &force_rows, forced)?);
     let report = JobReport {
         result,
         waves,
@@ -392,15 +420,128 @@ pub fn run_job(
         wall_seconds: sim.wall_seconds,
         energy,
         rest_run: rest.is_some().then(|| job.rest_folder()),
+        analysis: ANALYSIS_REVISION,
     };
     std::fs::write(
         dir.join("result.json"),
         serde_json::to_string_pretty(&report)?,
     )?;
-    if !quiet {
-        print_report(&report);
-    }
     Ok(report)
+}
+
+/// The report in a finished job's `result.json`.
+fn read_report(out: &Path, job: &Job) -> Result<JobReport> {
+    let p = job_dir(out, job).join("result.json");
+    serde_json::from_str(
+        &std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?,
+    )
+    .with_context(|| format!("parsing {}", p.display()))
+}
+
+/// The first key (dotted path) at which two JSON values differ, with both values.
+fn first_difference(
+    a: &serde_json::Value,
+    b: &serde_json::Value,
+    path: &str,
+) -> Option<(String, String, String)> {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let key = |k: &str| {
+                if path.is_empty() {
+                    k.to_string()
+                } else {
+                    format!("{path}.{k}")
+                }
+            };
+            x.iter()
+                .find_map(|(k, v)| match y.get(k) {
+                    Some(w) => first_difference(v, w, &key(k)),
+                    None => Some((key(k), v.to_string(), "nothing".into())),
+                })
+                .or_else(|| {
+                    y.iter()
+                        .find(|(k, _)| !x.contains_key(*k))
+                        .map(|(k, w)| (key(k), "nothing".into(), w.to_string()))
+                })
+        }
+        _ if a != b => Some((path.to_string(), a.to_string(), b.to_string())),
+        _ => None,
+    }
+}
+
+/// Analyses a finished job again from its force history with this build's analysis
+/// (`sweep --reanalyse`), after checking that the case still lays the job out as it
+/// ran: the same motion, depth, draft and wavelength. Nothing is simulated; a case
+/// with `radiation.rest_run` needs the frequency's finished rest run.
+fn reanalyse_job(rc: &RadiationCase, job: &Job, out: &Path) -> Result<JobReport> {
+    let old = read_report(out, job)?;
+    let run = rc.run_for(job)?;
+    let folder = job.folder();
+    let was = &old.result;
+    if was.job != run.job {
+        let (key, then, now) = first_difference(
+            &serde_json::to_value(&was.job)?,
+            &serde_json::to_value(&run.job)?,
+            "",
+        )
+        .unwrap_or_default();
+        bail!(
+            "--reanalyse: {folder} ran with {key} = {then} where the case now gives {now}; \
+             run it again instead"
+        );
+    }
+    let new_layout = [run.layout.depth, run.layout.draft, run.layout.wavelength];
+    for ((name, then), now) in ["water depth", "draft", "wavelength"]
+        .iter()
+        .zip([was.depth, was.draft, was.wavelength])
+        .zip(new_layout)
+    {
+        if (then - now).abs() > 1e-9 * now.abs().max(1.0) {
+            bail!(
+                "--reanalyse: {folder} ran with a {name} of {then} m where the case now gives \
+                 {now} m; run it again instead"
+            );
+        }
+    }
+    let expected = force_header(rc);
+    let forces_csv = job_dir(out, job).join("forces.csv");
+    let columns: Vec<String> = csv::Reader::from_path(&forces_csv)
+        .and_then(|mut r| r.headers().map(|h| h.iter().map(String::from).collect()))
+        .with_context(|| format!("reading {}", forces_csv.display()))?;
+    if columns != expected {
+        bail!(
+            "--reanalyse: {} has the columns {} where the case's modes give {}; run it \
+             again instead",
+            forces_csv.display(),
+            columns.join(","),
+            expected.join(",")
+        );
+    }
+    let rest = if rc.spec.rest_run {
+        let dir = out.join(job.rest_folder());
+        if !dir.join(REST_DONE).exists() {
+            bail!(
+                "--reanalyse: {folder} needs its rest run {}, which has not finished \
+                 (radiation.rest_run = true)",
+                job.rest_folder()
+            );
+        }
+        let forces_csv = dir.join("forces.csv");
+        Some(history_from_rows(
+            &read_rows(&forces_csv)?,
+            &forces_csv,
+            rc.modes.len(),
+        )?)
+    } else {
+        None
+    };
+    let sim = Simulated {
+        particles: old.particles,
+        steps: old.steps,
+        wall_seconds: old.wall_seconds,
+    };
+    analyse_job(rc, &run, out, sim, rest.as_ref())
 }
 
 fn wave_readings(
@@ -515,8 +656,9 @@ pub fn run_one(
     run_job(&rc, &job, out, resume, quiet)
 }
 
-/// `hydroelastic sweep`: every job (finished ones are read back), then the tables and
-/// plots. With `jobs > 1` the pending jobs run as that many parallel child processes
+/// `hydroelastic sweep`: every job (finished ones are read back, or with `reanalyse`
+/// analysed again from their force histories), then the tables and plots. With
+/// `jobs > 1` the pending jobs run as that many parallel child processes
 /// (`hydroelastic run`), each with its share of the threads. Returns the coefficient
 /// rows and each job's report, in the case's job order.
 pub fn sweep(
@@ -524,15 +666,15 @@ pub fn sweep(
     case_path: Option<&Path>,
     out: &Path,
     jobs: usize,
+    reanalyse: bool,
     quiet: bool,
 ) -> Result<(Vec<Coefficient>, Vec<JobReport>)> {
     let rc = RadiationCase::from_case(case)?;
     std::fs::create_dir_all(out)?;
     let all = rc.jobs();
-    let pending: Vec<&Job> = all
+    let (finished, pending): (Vec<&Job>, Vec<&Job>) = all
         .iter()
-        .filter(|j| !job_dir(out, j).join("result.json").exists())
-        .collect();
+        .partition(|j| job_dir(out, j).join("result.json").exists());
     if !quiet {
         println!(
             "{}: {} jobs, {} to run, output in {}",
@@ -541,6 +683,14 @@ pub fn sweep(
             pending.len(),
             out.display()
         );
+    }
+    if reanalyse {
+        for j in &finished {
+            reanalyse_job(&rc, j, out)?;
+            if !quiet {
+                println!("{}: analysed again from its forces.csv", j.folder());
+            }
+        }
     }
     if rc.spec.rest_run {
         // one rest run per frequency, before the forced runs that subtract it
@@ -575,13 +725,26 @@ pub fn sweep(
     let mut rows = Vec::new();
     let mut reports = Vec::new();
     for j in &all {
-        let p = job_dir(out, j).join("result.json");
-        let r: JobReport = serde_json::from_str(
-            &std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?,
-        )
-        .with_context(|| format!("parsing {}", p.display()))?;
+        let r = read_report(out, j)?;
         rows.extend(r.result.coefficients.iter().cloned());
         reports.push(r);
+    }
+    let stale: Vec<String> = all
+        .iter()
+        .zip(&reports)
+        .filter(|(_, r)| r.analysis < ANALYSIS_REVISION)
+        .map(|(j, _)| j.folder())
+        .collect();
+    if !stale.is_empty() {
+        eprintln!(
+            "warning: {} of {} jobs were analysed by an older revision of the analysis \
+             than this build's ({}): {}; `sweep --reanalyse` recomputes their coefficients \
+             from their forces.csv without simulating",
+            stale.len(),
+            all.len(),
+            ANALYSIS_REVISION,
+            stale.join(", ")
+        );
     }
     coupling::table::write_csv(&out.join("coefficients.csv"), &rows)
         .map_err(anyhow::Error::from)?;

@@ -225,7 +225,7 @@ pub fn heave_rectangle(
         "Heaving rectangle B/T = 2 (B = {} m, T = {} m), dx = {dx} m, periodic slab; potential flow: shared/reference/README.md §4",
         hull.breadth, hull.draft
     );
-    let (_, reports) = crate::commands::radiation::sweep(&case, None, out, 1, quiet)?;
+    let (_, reports) = crate::commands::radiation::sweep(&case, None, out, 1, false, quiet)?;
     let mut checks = Vec::new();
     // one heave job per frequency, in the order of `omega_primes`
     for (report, &wp) in reports.iter().zip(omega_primes) {
@@ -575,6 +575,7 @@ fn decay_against_forced(
         None,
         &out.join(format!("forced-dx{dx:.4}")),
         1,
+        false,
         quiet,
     )?;
     let c = reports

@@ -44,6 +44,13 @@ fn integrate(t: &[f64], f: &[f64], a: f64, b: f64, g: impl Fn(f64) -> f64) -> f6
         .sum()
 }
 
+/// The analysis's revision, recorded with every job's result so that results computed
+/// by an older analysis can be found and recomputed from their force histories. Raise
+/// it with every change that alters the coefficients the same history gives.
+/// 0: results written before it was recorded (each window fitted with a constant and a
+/// trend only); 1: the second harmonic in each window's fit.
+pub const ANALYSIS_REVISION: u32 = 1;
+
 /// The window fit's basis: 1, t − t_c, sin ωt, cos ωt, sin 2ωt, cos 2ωt.
 const WINDOW_BASIS: usize = 6;
 
