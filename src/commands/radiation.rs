@@ -1028,6 +1028,23 @@ fn describe_thin_walls(h_coefficient: f64, layers: usize) -> Option<String> {
     })
 }
 
+/// Particles over the draft below which `check` warns that the added mass is off.
+const COARSE_DRAFT_PARTICLES: f64 = 4.0;
+
+/// `check`'s warning where the draft holds fewer than [`COARSE_DRAFT_PARTICLES`]
+/// particle spacings: measured on the heaving rectangle B/T = 2 with mDBC at h = 2 dx,
+/// a' is 16–25 % high at T/3, 6–9 % at T/4 and within 2 % at T/5 (README, "The
+/// rectangle with mDBC at h = 2 dx").
+fn describe_coarse_draft(draft: f64, dx: f64) -> Option<String> {
+    let across = draft / dx;
+    (across < COARSE_DRAFT_PARTICLES - 1e-9).then(|| {
+        format!(
+            "warning: {across:.1} particle spacings over the draft: the heaving rectangle's added mass is 16-25 % high at 3 with mDBC at h = 2 dx (6-9 % at 4, within 2 % from 5 on; README, \"The rectangle with mDBC at h = 2 dx\"); fluid.dx = {:.4} m gives 5",
+            draft / 5.0
+        )
+    })
+}
+
 pub fn check(case: &Case) -> Result<()> {
     let rc = RadiationCase::from_case(case)?;
     if let Some(d) = &case.description {
@@ -1161,6 +1178,11 @@ pub fn check(case: &Case) -> Result<()> {
     if let Some(w) = describe_thin_walls(rc.scheme.h_coefficient, rc.spec.tank.layers) {
         println!("{w}");
     }
+    if !rc.hull.is_submerged()
+        && let Some(w) = describe_coarse_draft(rc.hull.draft, dx)
+    {
+        println!("{w}");
+    }
     if problems.is_empty() {
         println!("the case is consistent");
         Ok(())
@@ -1188,5 +1210,18 @@ mod tests {
             three_d_particle_steps_per_second(REFERENCE_H_COEFFICIENT),
             PARTICLE_STEPS_PER_SECOND
         );
+    }
+
+    /// The coarse barges (three spacings over the draft) are warned of, the default
+    /// rectangle (four) and the paper's barge (dx = 1 m, 5.6) are not.
+    #[test]
+    fn a_draft_of_three_spacings_is_warned_of() {
+        let w = describe_coarse_draft(5.575, 5.575 / 3.0).expect("a warning at T/3");
+        assert!(
+            w.contains("3.0 particle spacings") && w.contains("1.1150 m"),
+            "{w}"
+        );
+        assert_eq!(describe_coarse_draft(1.0, 0.25), None);
+        assert_eq!(describe_coarse_draft(5.575, 1.0), None);
     }
 }
