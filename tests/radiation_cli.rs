@@ -259,11 +259,16 @@ fn reanalyse_finished_jobs(case: &std::path::Path, out: &std::path::Path) {
         "{warning}"
     );
     assert_eq!(added_mass(&table()), 2.0 * a);
+    // a job from before energy.csv was written is analysed without its energy budget
+    std::fs::remove_file(job.join("energy.csv")).unwrap();
     let again = sweep(&["--reanalyse"], case);
     let e = String::from_utf8_lossy(&again.stderr).into_owned();
     ok(&again);
     assert!(!e.contains("older revision"), "{e}");
     assert_eq!(table(), analysed);
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert!(report["energy"].is_null(), "{}", report["energy"]);
     assert_eq!(
         stamp("forces.csv"),
         forces_written,

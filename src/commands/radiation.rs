@@ -411,7 +411,12 @@ fn analyse_job(
         .iter()
         .position(|m| *m == job.mode)
         .context("the forced mode is not among the case's modes")?;
-    let energy = Some(energy_budget(run, &dir, &force_rows, forced)?);
+    // every run writes energy.csv; jobs from before it was written have none
+    let energy = if dir.join("energy.csv").exists() {
+        Some(energy_budget(run, &dir, &force_rows, forced)?)
+    } else {
+        None
+    };
     let report = JobReport {
         result,
         waves,
