@@ -126,7 +126,8 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         jobs: usize,
         /// Analyse the finished jobs again from their forces.csv with this build's
-        /// analysis (after a change to it) instead of reading their result.json.
+        /// analysis (after a change to it) instead of reading their result.json; runs
+        /// nothing, and leaves unfinished jobs out of the tables.
         #[arg(long)]
         reanalyse: bool,
         /// No progress display.

@@ -274,8 +274,22 @@ fn reanalyse_finished_jobs(case: &std::path::Path, out: &std::path::Path) {
         forces_written,
         "the job was simulated again"
     );
-    // the same job in a deeper tank is not the job that ran
     let text = std::fs::read_to_string(case).unwrap();
+    // a second frequency not yet run is left out, not simulated
+    let two = text.replace("frequencies = [2.5057]", "frequencies = [2.5057, 3.1321]");
+    assert_ne!(two, text);
+    let other = out.join("two.toml");
+    std::fs::write(&other, two).unwrap();
+    let partial = sweep(&["--reanalyse"], &other);
+    let e = String::from_utf8_lossy(&partial.stderr).into_owned();
+    ok(&partial);
+    assert!(
+        e.contains("not finished") && e.contains("heave-w3.1321"),
+        "{e}"
+    );
+    assert!(!out.join("heave-w3.1321").exists() && !out.join("rest-w3.1321").exists());
+    assert_eq!(table(), analysed);
+    // the same job in a deeper tank is not the job that ran
     let deeper = text.replace(
         "[radiation.tank]\ndepth = 5.0",
         "[radiation.tank]\ndepth = 6.0",

@@ -661,8 +661,9 @@ pub fn run_one(
     run_job(&rc, &job, out, resume, quiet)
 }
 
-/// `hydroelastic sweep`: every job (finished ones are read back, or with `reanalyse`
-/// analysed again from their force histories), then the tables and plots. With
+/// `hydroelastic sweep`: every job (finished ones are read back), then the tables and
+/// plots; with `reanalyse`, only the finished jobs, analysed again from their force
+/// histories, and nothing simulated. With
 /// `jobs > 1` the pending jobs run as that many parallel child processes
 /// (`hydroelastic run`), each with its share of the threads. Returns the coefficient
 /// rows and each job's report, in the case's job order.
@@ -689,14 +690,38 @@ pub fn sweep(
             out.display()
         );
     }
-    if reanalyse {
+    // with --reanalyse nothing is simulated: the unfinished jobs are left out
+    let pending: Vec<&Job> = if reanalyse {
+        if finished.is_empty() {
+            bail!("--reanalyse: no finished job in {}", out.display());
+        }
         for j in &finished {
             reanalyse_job(&rc, j, out)?;
             if !quiet {
                 println!("{}: analysed again from its forces.csv", j.folder());
             }
         }
-    }
+        if !pending.is_empty() {
+            eprintln!(
+                "--reanalyse: {} jobs have not finished and are left out of the tables (a \
+                 sweep without --reanalyse runs them): {}",
+                pending.len(),
+                pending
+                    .iter()
+                    .map(|j| j.folder())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+        Vec::new()
+    } else {
+        pending
+    };
+    let collected = if reanalyse {
+        finished
+    } else {
+        all.iter().collect()
+    };
     if rc.spec.rest_run {
         // one rest run per frequency, before the forced runs that subtract it
         let mut rests: Vec<&Job> = Vec::new();
@@ -729,12 +754,12 @@ pub fn sweep(
     }
     let mut rows = Vec::new();
     let mut reports = Vec::new();
-    for j in &all {
+    for j in &collected {
         let r = read_report(out, j)?;
         rows.extend(r.result.coefficients.iter().cloned());
         reports.push(r);
     }
-    let stale: Vec<String> = all
+    let stale: Vec<String> = collected
         .iter()
         .zip(&reports)
         .filter(|(_, r)| r.analysis < ANALYSIS_REVISION)
@@ -746,7 +771,7 @@ pub fn sweep(
              than this build's ({}): {}; `sweep --reanalyse` recomputes their coefficients \
              from their forces.csv without simulating",
             stale.len(),
-            all.len(),
+            collected.len(),
             ANALYSIS_REVISION,
             stale.join(", ")
         );
