@@ -9,3 +9,14 @@ if [ -d .gl ] && ls .gl/*.deb >/dev/null 2>&1; then
 fi
 nv=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
 if [ -z "${VK_DRIVER_FILES:-}" ] && [ -f "$nv" ]; then export VK_DRIVER_FILES="$nv"; fi
+
+# The hydroelastic binary the device scripts run: .gpu-bench/hydroelastic where
+# scripts/gpu-bench-prepare.sh left it, else a release build (where cargo exists).
+hydroelastic_binary() {
+  if [ -x .gpu-bench/hydroelastic ]; then
+    echo .gpu-bench/hydroelastic
+  else
+    cargo build --release --bin hydroelastic >&2 2>&1 | tail -1 >&2
+    echo ./target/release/hydroelastic
+  fi
+}

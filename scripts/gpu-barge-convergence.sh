@@ -20,12 +20,7 @@ out="${OUT:-out/gpu-barge-convergence}"
 mkdir -p "$out"
 # shellcheck source=scripts/device-env.sh
 source scripts/device-env.sh
-if [ -x .gpu-bench/hydroelastic ]; then
-  bin=.gpu-bench/hydroelastic
-else
-  cargo build --release --bin hydroelastic 2>&1 | tail -1
-  bin=./target/release/hydroelastic
-fi
+bin=$(hydroelastic_binary)
 reference="$PWD/cases/reference/barge-15m-bem.csv"
 {
   nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv 2>/dev/null || true

@@ -18,12 +18,7 @@ out="${OUT:-out/gpu-radiation-convergence}"
 mkdir -p "$out"
 # shellcheck source=scripts/device-env.sh
 source scripts/device-env.sh
-if [ -x .gpu-bench/hydroelastic ]; then
-  bin=.gpu-bench/hydroelastic
-else
-  cargo build --release --bin hydroelastic 2>&1 | tail -1
-  bin=./target/release/hydroelastic
-fi
+bin=$(hydroelastic_binary)
 periods="${PERIODS:-8}"
 {
   nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv 2>/dev/null || true
