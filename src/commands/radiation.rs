@@ -232,9 +232,13 @@ pub fn ensure_rest_run(
         simulate_job(rc, &run, &dir, resume, quiet)?;
         std::fs::write(dir.join(REST_DONE), format!("{}\n", run.duration))?;
     }
+    read_force_history(rc, &dir)
+}
+
+/// The force history in `dir`'s `forces.csv`.
+fn read_force_history(rc: &RadiationCase, dir: &Path) -> Result<ForceHistory> {
     let forces_csv = dir.join("forces.csv");
-    let rows = read_rows(&forces_csv)?;
-    history_from_rows(&rows, &forces_csv, rc.modes.len())
+    history_from_rows(&read_rows(&forces_csv)?, &forces_csv, rc.modes.len())
 }
 
 /// What [`simulate_job`] reports.
@@ -532,12 +536,7 @@ fn reanalyse_job(rc: &RadiationCase, job: &Job, out: &Path) -> Result<JobReport>
                 job.rest_folder()
             );
         }
-        let forces_csv = dir.join("forces.csv");
-        Some(history_from_rows(
-            &read_rows(&forces_csv)?,
-            &forces_csv,
-            rc.modes.len(),
-        )?)
+        Some(read_force_history(rc, &dir)?)
     } else {
         None
     };
@@ -686,7 +685,7 @@ pub fn sweep(
             "{}: {} jobs, {} to run, output in {}",
             rc.name,
             all.len(),
-            pending.len(),
+            if reanalyse { 0 } else { pending.len() },
             out.display()
         );
     }
