@@ -110,6 +110,10 @@ enum Command {
         /// parallel sweep runs these first).
         #[arg(long)]
         rest: bool,
+        /// Simulate the job again from the start even if it has finished (a finished
+        /// job is otherwise read back from its result.json).
+        #[arg(long, conflicts_with = "resume")]
+        rerun: bool,
         #[command(flatten)]
         run: RunArgs,
     },
@@ -352,13 +356,16 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             mode,
             omega,
             rest,
+            rerun,
             run,
         } => {
             let (case, out) = prepare_run(&case, &run, &backend)?;
             if rest {
                 commands::radiation::run_rest(&case, &mode, omega, &out, run.quiet)?;
             } else {
-                commands::radiation::run_one(&case, &mode, omega, &out, run.resume, run.quiet)?;
+                commands::radiation::run_one(
+                    &case, &mode, omega, &out, run.resume, rerun, run.quiet,
+                )?;
             }
         }
         Command::Sweep {

@@ -304,6 +304,66 @@ fn reanalyse_finished_jobs(case: &std::path::Path, out: &std::path::Path) {
         "{e}"
     );
     assert_eq!(table(), analysed);
+    finished_jobs_are_not_run_again(case, out, &other);
+}
+
+/// A finished job of `case` in `out` is read back by `run`, and neither `run` nor a
+/// plain sweep takes it for the job of a case that changed its tank (`deeper`) or its
+/// scheme; nothing is simulated.
+fn finished_jobs_are_not_run_again(
+    case: &std::path::Path,
+    out: &std::path::Path,
+    deeper: &std::path::Path,
+) {
+    let job = out.join("heave-w2.5057");
+    let stamp = || {
+        std::fs::metadata(job.join("forces.csv"))
+            .unwrap()
+            .modified()
+            .unwrap()
+    };
+    let forces_written = stamp();
+    let table = || std::fs::read_to_string(out.join("coefficients.csv")).unwrap();
+    let analysed = table();
+    let run = |case: &std::path::Path| {
+        common::bin()
+            .args(["run", "--mode", "heave", "--omega", "2.5057"])
+            .arg(case)
+            .arg("--out")
+            .arg(out)
+            .output()
+            .unwrap()
+    };
+    let again = run(case);
+    let said = ok(&again);
+    assert!(said.contains("finished before"), "{said}");
+    let stiffer = out.join("stiffer.toml");
+    let text = std::fs::read_to_string(case).unwrap();
+    let changed = text.replacen("[fluid]\n", "[fluid]\nalpha = 0.02\n", 1);
+    assert_ne!(changed, text);
+    std::fs::write(&stiffer, changed).unwrap();
+    for (other, key) in [
+        (deeper, "tank.depth = 5"),
+        (stiffer.as_path(), "fluid.alpha = 0.01"),
+    ] {
+        let refused = run(other);
+        let sweep = common::bin()
+            .args(["sweep", "--quiet"])
+            .arg(other)
+            .arg("--out")
+            .arg(out)
+            .output()
+            .unwrap();
+        for o in [&refused, &sweep] {
+            let e = String::from_utf8_lossy(&o.stderr);
+            assert!(
+                !o.status.success() && e.contains(key) && e.contains("--rerun"),
+                "{e}"
+            );
+        }
+    }
+    assert_eq!(stamp(), forces_written, "the job was simulated again");
+    assert_eq!(table(), analysed);
 }
 
 /// The circular section's case passes `check`, which lays out its rings and counts them.

@@ -3,9 +3,10 @@
 //!
 //! Each (mode, ω) job runs in its own folder `<out>/<mode>-w<ω>/` with `forces.csv`
 //! (time, q, q̇ and the raw whole-body generalised forces), `waves.csv` when wave
-//! probes are asked for, checkpoints, and `result.json` once analysed; a sweep skips
-//! jobs whose `result.json` exists and collects all of them into `coefficients.csv`,
-//! a WAMIT-style `coefficients.1` and plots.
+//! probes are asked for, checkpoints, and `result.json` once analysed; a sweep (and
+//! `run`) skips jobs whose `result.json` exists, refusing one that the case no longer
+//! lays out as it ran, and collects all of them into `coefficients.csv`, a WAMIT-style
+//! `coefficients.1` and plots.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -60,6 +61,11 @@ pub struct JobReport {
     /// recorded).
     #[serde(default)]
     pub analysis: u32,
+    /// The `[fluid]` settings the job ran with, less the backend (absent in results
+    /// written before they were recorded): a sweep refuses to collect a job whose
+    /// scheme the case has since changed.
+    #[serde(default)]
+    pub scheme: Option<serde_json::Value>,
 }
 
 /// Mean powers over the steady window, whole body (per metre for a slab): what the
@@ -246,6 +252,20 @@ struct Simulated {
     particles: usize,
     steps: u64,
     wall_seconds: f64,
+    /// [`scheme_record`] of the settings it ran with.
+    scheme: Option<serde_json::Value>,
+}
+
+/// The scheme a job runs with as `result.json` records it: the case's `[fluid]`
+/// settings less the backend and its whole-step switch, which change how the same
+/// scheme is computed, not what (the GPU backend's tests hold it to the CPU's).
+fn scheme_record(rc: &RadiationCase) -> Result<serde_json::Value> {
+    let mut v = serde_json::to_value(&rc.scheme)?;
+    if let Some(o) = v.as_object_mut() {
+        o.remove("backend");
+        o.remove("gpu_whole_step");
+    }
+    Ok(v)
 }
 
 /// Runs (or resumes) one job's simulation into `dir`: forces.csv, waves.csv (with
@@ -358,6 +378,7 @@ fn simulate_job(
         particles: n,
         steps: sim.steps(),
         wall_seconds: summary.wall_seconds,
+        scheme: Some(scheme_record(rc)?),
     })
 }
 
@@ -376,6 +397,12 @@ pub fn run_job(
     } else {
         None
     };
+    // an old result is not left beside a new run's files, should that run stop early
+    let result_json = job_dir(out, job).join("result.json");
+    if result_json.exists() {
+        std::fs::remove_file(&result_json)
+            .with_context(|| format!("removing {}", result_json.display()))?;
+    }
     let sim = simulate_job(rc, &run, &job_dir(out, job), resume, quiet)?;
     let report = analyse_job(rc, &run, out, sim, rest.as_ref())?;
     if !quiet {
@@ -430,6 +457,7 @@ fn analyse_job(
         energy,
         rest_run: rest.is_some().then(|| job.rest_folder()),
         analysis: ANALYSIS_REVISION,
+        scheme: sim.scheme,
     };
     std::fs::write(
         dir.join("result.json"),
@@ -479,14 +507,17 @@ fn first_difference(
     }
 }
 
-/// Analyses a finished job again from its force history with this build's analysis
-/// (`sweep --reanalyse`), after checking that the case still lays the job out as it
-/// ran: the same motion, depth, draft and wavelength. Nothing is simulated; a case
-/// with `radiation.rest_run` needs the frequency's finished rest run.
-fn reanalyse_job(rc: &RadiationCase, job: &Job, out: &Path) -> Result<JobReport> {
-    let old = read_report(out, job)?;
-    let run = rc.run_for(job)?;
-    let folder = job.folder();
+/// How the finished job in `out` ran otherwise than the case now lays it out, as a
+/// phrase naming the first key that differs ("ran with tank.depth = 5.0 where the case
+/// now gives 6.0"): its motion and tank, depth, draft and wavelength, the force columns
+/// of its `forces.csv` and, where `result.json` records it, its scheme; `None` if it is
+/// the same job.
+fn changed_since_run(
+    rc: &RadiationCase,
+    run: &RadiationRun,
+    old: &JobReport,
+    out: &Path,
+) -> Result<Option<String>> {
     let was = &old.result;
     if was.job != run.job {
         let (key, then, now) = first_difference(
@@ -495,10 +526,16 @@ fn reanalyse_job(rc: &RadiationCase, job: &Job, out: &Path) -> Result<JobReport>
             "",
         )
         .unwrap_or_default();
-        bail!(
-            "--reanalyse: {folder} ran with {key} = {then} where the case now gives {now}; \
-             run it again instead"
-        );
+        return Ok(Some(format!(
+            "ran with {key} = {then} where the case now gives {now}"
+        )));
+    }
+    if let Some(then) = &old.scheme
+        && let Some((key, then, now)) = first_difference(then, &scheme_record(rc)?, "fluid")
+    {
+        return Ok(Some(format!(
+            "ran with {key} = {then} where the case now gives {now}"
+        )));
     }
     let new_layout = [run.layout.depth, run.layout.draft, run.layout.wavelength];
     for ((name, then), now) in ["water depth", "draft", "wavelength"]
@@ -507,25 +544,40 @@ fn reanalyse_job(rc: &RadiationCase, job: &Job, out: &Path) -> Result<JobReport>
         .zip(new_layout)
     {
         if (then - now).abs() > 1e-9 * now.abs().max(1.0) {
-            bail!(
-                "--reanalyse: {folder} ran with a {name} of {then} m where the case now gives \
-                 {now} m; run it again instead"
-            );
+            return Ok(Some(format!(
+                "ran with a {name} of {then} m where the case now gives {now} m"
+            )));
         }
     }
     let expected = force_header(rc);
-    let forces_csv = job_dir(out, job).join("forces.csv");
+    let forces_csv = job_dir(out, &run.job).join("forces.csv");
     let columns: Vec<String> = csv::Reader::from_path(&forces_csv)
         .and_then(|mut r| r.headers().map(|h| h.iter().map(String::from).collect()))
         .with_context(|| format!("reading {}", forces_csv.display()))?;
     if columns != expected {
-        bail!(
-            "--reanalyse: {} has the columns {} where the case's modes give {}; run it \
-             again instead",
-            forces_csv.display(),
+        return Ok(Some(format!(
+            "has the force columns {} in its forces.csv where the case's modes give {}",
             columns.join(","),
             expected.join(",")
-        );
+        )));
+    }
+    Ok(None)
+}
+
+/// What to do about a finished job that [`changed_since_run`] finds changed.
+const RERUN_HINT: &str = "`run --rerun` runs it again from the start, or give the \
+     changed case another --out";
+
+/// Analyses a finished job again from its force history with this build's analysis
+/// (`sweep --reanalyse`), after checking that the case still lays the job out as it
+/// ran ([`changed_since_run`]). Nothing is simulated; a case with `radiation.rest_run`
+/// needs the frequency's finished rest run.
+fn reanalyse_job(rc: &RadiationCase, job: &Job, out: &Path) -> Result<JobReport> {
+    let old = read_report(out, job)?;
+    let run = rc.run_for(job)?;
+    let folder = job.folder();
+    if let Some(change) = changed_since_run(rc, &run, &old, out)? {
+        bail!("--reanalyse: {folder} {change}; {RERUN_HINT}");
     }
     let rest = if rc.spec.rest_run {
         let dir = out.join(job.rest_folder());
@@ -544,6 +596,7 @@ fn reanalyse_job(rc: &RadiationCase, job: &Job, out: &Path) -> Result<JobReport>
         particles: old.particles,
         steps: old.steps,
         wall_seconds: old.wall_seconds,
+        scheme: old.scheme,
     };
     analyse_job(rc, &run, out, sim, rest.as_ref())
 }
@@ -646,18 +699,41 @@ pub fn run_rest(case: &Case, mode: &str, omega: f64, out: &Path, quiet: bool) ->
     Ok(())
 }
 
-/// `hydroelastic run <case> --mode M --omega W`.
+/// `hydroelastic run <case> --mode M --omega W`: runs (or resumes) the job; a job that
+/// has finished is read back from its `result.json` as a sweep does, unless `rerun`
+/// asks for it to be simulated again from the start, and refused where the case no
+/// longer lays it out as it ran ([`changed_since_run`]).
 pub fn run_one(
     case: &Case,
     mode: &str,
     omega: f64,
     out: &Path,
     resume: bool,
+    rerun: bool,
     quiet: bool,
 ) -> Result<JobReport> {
     let rc = RadiationCase::from_case(case)?;
     let job = rc.job(mode, omega)?;
-    run_job(&rc, &job, out, resume, quiet)
+    if rerun || !job_dir(out, &job).join("result.json").exists() {
+        return run_job(&rc, &job, out, resume && !rerun, quiet);
+    }
+    let report = read_report(out, &job)?;
+    let run = rc.run_for(&job)?;
+    if let Some(change) = changed_since_run(&rc, &run, &report, out)? {
+        bail!(
+            "{} in {} {change}; {RERUN_HINT}",
+            job.folder(),
+            out.display()
+        );
+    }
+    if !quiet {
+        println!(
+            "{}: finished before, read back from its result.json (--rerun simulates it again)",
+            job.folder()
+        );
+        print_report(&report);
+    }
+    Ok(report)
 }
 
 /// `hydroelastic sweep`: every job (finished ones are read back), then the tables and
@@ -688,6 +764,16 @@ pub fn sweep(
             if reanalyse { 0 } else { pending.len() },
             out.display()
         );
+    }
+    // a finished job of another case (another scheme, tank or motion) is not collected
+    // into this case's tables; --reanalyse checks it in reanalyse_job
+    if !reanalyse {
+        for j in &finished {
+            let change = changed_since_run(&rc, &rc.run_for(j)?, &read_report(out, j)?, out)?;
+            if let Some(change) = change {
+                bail!("{} in {} {change}; {RERUN_HINT}", j.folder(), out.display());
+            }
+        }
     }
     // with --reanalyse nothing is simulated: the unfinished jobs are left out
     let pending: Vec<&Job> = if reanalyse {
