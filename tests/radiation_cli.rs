@@ -308,8 +308,8 @@ fn reanalyse_finished_jobs(case: &std::path::Path, out: &std::path::Path) {
 }
 
 /// A finished job of `case` in `out` is read back by `run`, and neither `run` nor a
-/// plain sweep takes it for the job of a case that changed its tank (`deeper`) or its
-/// scheme; nothing is simulated.
+/// plain sweep takes it, nor `run --rest` its rest run, for the job of a case that
+/// changed its tank (`deeper`) or its scheme; nothing is simulated.
 fn finished_jobs_are_not_run_again(
     case: &std::path::Path,
     out: &std::path::Path,
@@ -361,6 +361,21 @@ fn finished_jobs_are_not_run_again(
                 "{e}"
             );
         }
+        // nor is the rest run taken for the changed case's
+        let rest = common::bin()
+            .args([
+                "run", "--mode", "heave", "--omega", "2.5057", "--rest", "--quiet",
+            ])
+            .arg(other)
+            .arg("--out")
+            .arg(out)
+            .output()
+            .unwrap();
+        let e = String::from_utf8_lossy(&rest.stderr);
+        assert!(
+            !rest.status.success() && e.contains("rest-w2.5057") && e.contains(key),
+            "{e}"
+        );
     }
     assert_eq!(stamp(), forces_written, "the job was simulated again");
     assert_eq!(table(), analysed);

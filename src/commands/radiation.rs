@@ -211,12 +211,22 @@ fn read_waves(path: &Path, probes: usize) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
     Ok((t, e))
 }
 
-/// Marker written into a rest run's folder once it has run to its end.
+/// Marker written into a rest run's folder once it has run to its end: a [`RestDone`]
+/// (a bare duration in folders written before that was recorded).
 const REST_DONE: &str = "rest.done";
+
+/// What `rest.done` records: the rest run's job and the scheme it ran with, so that a
+/// changed case does not subtract another case's rest run.
+#[derive(Debug, Serialize, Deserialize)]
+struct RestDone {
+    job: Job,
+    scheme: serde_json::Value,
+}
 
 /// The body-at-rest companion run of `job`'s frequency (`radiation.rest_run`): run (or
 /// resumed) into `rest-w<omega>` under `out` unless it has finished before, and its
-/// force history read back.
+/// force history read back; a finished one that ran another job or scheme than the case
+/// now gives is refused, naming the key.
 pub fn ensure_rest_run(
     rc: &RadiationCase,
     job: &Job,
@@ -224,8 +234,25 @@ pub fn ensure_rest_run(
     quiet: bool,
 ) -> Result<ForceHistory> {
     let dir = out.join(job.rest_folder());
-    if !dir.join(REST_DONE).exists() {
-        let rest = job.at_rest();
+    let rest = job.at_rest();
+    let done = dir.join(REST_DONE);
+    if done.exists() {
+        let text = std::fs::read_to_string(&done)
+            .with_context(|| format!("reading {}", done.display()))?;
+        if let Ok(was) = serde_json::from_str::<RestDone>(&text) {
+            let then = serde_json::json!({ "": was.job, "fluid": was.scheme });
+            let now = serde_json::json!({ "": rest, "fluid": scheme_record(rc)? });
+            if let Some((key, then, now)) = first_difference(&then, &now, "") {
+                let key = key.trim_start_matches('.');
+                bail!(
+                    "{} in {} ran with {key} = {then} where the case now gives {now}; remove \
+                     that folder to run it again, or give the changed case another --out",
+                    job.rest_folder(),
+                    out.display()
+                );
+            }
+        }
+    } else {
         let run = rc.run_for(&rest)?;
         let resume = dir.join(crate::runner::CHECKPOINT).exists();
         if !quiet {
@@ -236,7 +263,11 @@ pub fn ensure_rest_run(
             );
         }
         simulate_job(rc, &run, &dir, resume, quiet)?;
-        std::fs::write(dir.join(REST_DONE), format!("{}\n", run.duration))?;
+        let record = RestDone {
+            job: rest,
+            scheme: scheme_record(rc)?,
+        };
+        std::fs::write(&done, serde_json::to_string_pretty(&record)?)?;
     }
     read_force_history(rc, &dir)
 }
