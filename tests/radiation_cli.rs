@@ -309,7 +309,8 @@ fn reanalyse_finished_jobs(case: &std::path::Path, out: &std::path::Path) {
 
 /// A finished job of `case` in `out` is read back by `run`, and neither `run` nor a
 /// plain sweep takes it, nor `run --rest` its rest run, for the job of a case that
-/// changed its tank (`deeper`) or its scheme; nothing is simulated.
+/// changed its tank (`deeper`) or its scheme, and `run` refuses it to the case without
+/// the rest run it was analysed with; nothing is simulated.
 fn finished_jobs_are_not_run_again(
     case: &std::path::Path,
     out: &std::path::Path,
@@ -377,6 +378,16 @@ fn finished_jobs_are_not_run_again(
             "{e}"
         );
     }
+    // the case without its rest run: the job was analysed with it subtracted
+    let without = out.join("without-rest.toml");
+    let plain = text.replacen("rest_run = true\n", "", 1);
+    assert_ne!(plain, text);
+    std::fs::write(&without, plain).unwrap();
+    let e = String::from_utf8_lossy(&run(&without).stderr).into_owned();
+    assert!(
+        e.contains("radiation.rest_run = false") && e.contains("--reanalyse"),
+        "{e}"
+    );
     assert_eq!(stamp(), forces_written, "the job was simulated again");
     assert_eq!(table(), analysed);
 }

@@ -85,6 +85,13 @@ pub struct EnergyBudget {
     /// The same total dissipation in the still tank before the motion starts (mean over
     /// the last settling period; absent without settling): the scheme's background.
     pub at_rest: Option<f64>,
+    /// Mean power into the body particles' own compression
+    /// (`fluid_sph::Dissipation::body_compression`; absent in older runs).
+    #[serde(default)]
+    pub body_compression: Option<f64>,
+    /// The same for the wall particles.
+    #[serde(default)]
+    pub wall_compression: Option<f64>,
 }
 
 pub(crate) fn job_dir(out: &Path, job: &Job) -> PathBuf {
@@ -188,6 +195,10 @@ fn energy_budget(
     };
     let means = window_means(&energy, window, &[4, 5, 6])
         .with_context(|| format!("{}: no energy rows in the steady window", dir.display()))?;
+    // the compression columns, where energy.csv has them (runs since they were written)
+    let compression = (energy.first().is_some_and(|r| r.len() > 8))
+        .then(|| window_means(&energy, window, &[7, 8]))
+        .flatten();
     let start = run.motion.start;
     let at_rest = (start >= period)
         .then(|| window_means(&energy, (start - period, start), &[4, 5, 6]))
@@ -199,6 +210,8 @@ fn energy_budget(
         laminar_viscosity: means[1],
         density_diffusion: means[2],
         at_rest,
+        body_compression: compression.as_ref().map(|c| c[0]),
+        wall_compression: compression.as_ref().map(|c| c[1]),
     })
 }
 
@@ -332,6 +345,8 @@ fn simulate_job(
             "artificial_viscosity",
             "laminar_viscosity",
             "density_diffusion",
+            "body_compression",
+            "wall_compression",
         ]
         .map(String::from)
         .to_vec(),
@@ -398,6 +413,8 @@ fn simulate_job(
                 d.artificial_viscosity,
                 d.laminar_viscosity,
                 d.density_diffusion,
+                d.body_compression,
+                d.wall_compression,
             ];
             let mut w = vec![sim.time()];
             w.extend(row.iter().map(|v| v * scale));
@@ -595,6 +612,20 @@ fn changed_since_run(
     Ok(None)
 }
 
+/// Where a finished job was analysed with the rest run's forces subtracted and the case
+/// no longer asks for that, or the other way round: the phrase for the refusal.
+fn rest_run_changed(rc: &RadiationCase, old: &JobReport) -> Option<String> {
+    let (then, now) = (old.rest_run.is_some(), rc.spec.rest_run);
+    (then != now).then(|| {
+        format!(
+            "was analysed {} the rest run's forces subtracted where the case now has \
+             radiation.rest_run = {now}; `sweep --reanalyse` analyses it again as the case \
+             asks (after `run --rest` where the rest run has not run)",
+            if then { "with" } else { "without" }
+        )
+    })
+}
+
 /// What to do about a finished job that [`changed_since_run`] finds changed.
 const RERUN_HINT: &str = "`run --rerun` runs it again from the start, or give the \
      changed case another --out";
@@ -700,6 +731,12 @@ fn print_report(r: &JobReport) {
              (artificial viscosity {:.3e}, laminar {:.3e}, density diffusion {:.3e}){rest}",
             e.body_power, e.artificial_viscosity, e.laminar_viscosity, e.density_diffusion
         );
+        if let (Some(b), Some(w)) = (e.body_compression, e.wall_compression) {
+            println!(
+                "  energy: the body particles' own compression takes {b:.4e} W of the body's \
+                 work, the walls' {w:.4e} W from the fluid"
+            );
+        }
     }
     for w in &r.waves {
         match w.damping_from_waves {
@@ -757,6 +794,9 @@ pub fn run_one(
             out.display()
         );
     }
+    if let Some(change) = rest_run_changed(&rc, &report) {
+        bail!("{} in {} {change}", job.folder(), out.display());
+    }
     if !quiet {
         println!(
             "{}: finished before, read back from its result.json (--rerun simulates it again)",
@@ -800,9 +840,12 @@ pub fn sweep(
     // into this case's tables; --reanalyse checks it in reanalyse_job
     if !reanalyse {
         for j in &finished {
-            let change = changed_since_run(&rc, &rc.run_for(j)?, &read_report(out, j)?, out)?;
-            if let Some(change) = change {
+            let report = read_report(out, j)?;
+            if let Some(change) = changed_since_run(&rc, &rc.run_for(j)?, &report, out)? {
                 bail!("{} in {} {change}; {RERUN_HINT}", j.folder(), out.display());
+            }
+            if let Some(change) = rest_run_changed(&rc, &report) {
+                bail!("{} in {} {change}", j.folder(), out.display());
             }
         }
     }

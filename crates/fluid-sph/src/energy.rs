@@ -41,6 +41,17 @@ pub struct Dissipation {
     /// Density diffusion (its change of the elastic energy; it can be of either sign
     /// locally, and with the hydrostatic correction also overall).
     pub density_diffusion: f64,
+    /// Σ m_b (P_b/ρ_b²) (dρ_b/dt) over the body's particles, dρ_b/dt the continuity
+    /// rate the fluid gives them: what the body's work on the fluid loses to its
+    /// particles' own compression. The pair terms of a body particle conserve energy
+    /// only with that elastic energy counted, so with DBC, which integrates ρ_b by that
+    /// rate, this is the rate of an energy stored (zero over a period); mDBC sets ρ_b
+    /// from the fluid instead, and a mean over a period is energy the boundary takes (or
+    /// gives) without storing it. Not dissipation of the fluid; not in [`Self::total`].
+    pub body_compression: f64,
+    /// The same over the wall particles, which do no work: with mDBC a mean over a
+    /// period is energy the walls take from the fluid.
+    pub wall_compression: f64,
 }
 
 impl Dissipation {

@@ -926,10 +926,28 @@ impl Simulation {
                 })
                 .sum()
         };
+        // Σ m (P/ρ²) dρ/dt over one kind of boundary particle, ρ the density their pair
+        // terms used (mDBC's extrapolated one where it set it)
+        let mdbc_rho = &self.cpu.boundary_rho;
+        let compression = |kind: Kind| -> f64 {
+            (0..p.len())
+                .filter(|&i| p.kind[i] == kind)
+                .map(|i| {
+                    let rho = mdbc_rho
+                        .get(i)
+                        .copied()
+                        .filter(|r| r.is_finite())
+                        .unwrap_or(p.rho[i]);
+                    p.mass[i] * eos.pressure(rho) / (rho * rho) * full.drho[i] as f64
+                })
+                .sum()
+        };
         Ok(Dissipation {
             artificial_viscosity: no_av.as_ref().map_or(0.0, viscous),
             laminar_viscosity: no_lam.as_ref().map_or(0.0, viscous),
             density_diffusion: no_diff.as_ref().map_or(0.0, diffusive),
+            body_compression: compression(Kind::Body),
+            wall_compression: compression(Kind::Wall),
         })
     }
 
