@@ -183,6 +183,35 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
     )
     .unwrap();
     assert_eq!(report["rest_run"].as_str(), Some("rest-w2.5057"));
+    // the energy budget has the rest run's powers over its window: the artificial
+    // viscosity of the rest run's energy.csv there, not the forced run's
+    let (energy, at_rest) = (&report["energy"], &report["energy"]["body_at_rest"]);
+    let power = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap_or(f64::NAN);
+    // the budget's window: the steady window's whole periods, here from the end of
+    // the transient (1.5 periods) to the end of the run (3.5)
+    let period = 2.0 * std::f64::consts::PI / 2.5057;
+    let (t0, t1) = (1.5 * period, 3.5 * period + 1e-6);
+    let rest_energy = std::fs::read_to_string(rest.join("energy.csv")).unwrap();
+    let inside: Vec<f64> = rest_energy
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .map(|x| x.parse().unwrap())
+                .collect::<Vec<f64>>()
+        })
+        .filter(|r| r[0] >= t0 && r[0] <= t1)
+        .map(|r| r[4])
+        .collect();
+    let mean = inside.iter().sum::<f64>() / inside.len() as f64;
+    let alpha = power(at_rest, "artificial_viscosity");
+    assert!(
+        (alpha - mean).abs() < 0.02 * mean.abs()
+            && alpha != power(energy, "artificial_viscosity")
+            && power(at_rest, "density_diffusion").is_finite()
+            && power(at_rest, "wall_compression").is_finite(),
+        "{energy}: the rest run's α over {t0}-{t1} s {mean}"
+    );
     let a = report["result"]["coefficients"][0]["added_mass"]
         .as_f64()
         .unwrap();

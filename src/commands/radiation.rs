@@ -92,6 +92,39 @@ pub struct EnergyBudget {
     /// The same for the wall particles.
     #[serde(default)]
     pub wall_compression: Option<f64>,
+    /// With `radiation.rest_run`: the same tank with the body at rest over the same
+    /// window, whose powers are the scheme's background in that tank (the still tank's
+    /// particle noise, and at h = 2 dx a density-diffusion line of some −300 W/m that
+    /// has nothing to do with the motion); the motion's share of each term is the
+    /// difference.
+    #[serde(default)]
+    pub body_at_rest: Option<RestPowers>,
+}
+
+/// The dissipative powers (W) of the body-at-rest run over a forced run's steady window.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RestPowers {
+    /// Artificial viscosity.
+    pub artificial_viscosity: f64,
+    /// Laminar viscosity.
+    pub laminar_viscosity: f64,
+    /// Density diffusion.
+    pub density_diffusion: f64,
+    /// The body particles' compression (absent from rest runs before it was written).
+    pub body_compression: Option<f64>,
+    /// The wall particles' compression (the same).
+    pub wall_compression: Option<f64>,
+}
+
+/// Means of energy.csv's power columns over `window`: α, laminar, diffusion and, where
+/// the file has them, the body's and the walls' compression.
+fn power_means(energy: &[Vec<f64>], window: (f64, f64)) -> Option<(Vec<f64>, Option<Vec<f64>>)> {
+    let means = window_means(energy, window, &[4, 5, 6])?;
+    // the compression columns, where energy.csv has them (runs since they were written)
+    let compression = (energy.first().is_some_and(|r| r.len() > 8))
+        .then(|| window_means(energy, window, &[7, 8]))
+        .flatten();
+    Some((means, compression))
 }
 
 pub(crate) fn job_dir(out: &Path, job: &Job) -> PathBuf {
@@ -163,6 +196,7 @@ fn energy_budget(
     dir: &Path,
     forces: &[Vec<f64>],
     forced: usize,
+    rest_dir: Option<&Path>,
 ) -> Result<EnergyBudget> {
     let energy = read_rows(&dir.join("energy.csv"))?;
     let period = run.job.period();
@@ -193,12 +227,23 @@ fn energy_budget(
         (Some(a), Some(b)) if b.0 > a.0 => b.0 - a.0,
         _ => bail!("{}: no rows in the steady window", dir.display()),
     };
-    let means = window_means(&energy, window, &[4, 5, 6])
+    let (means, compression) = power_means(&energy, window)
         .with_context(|| format!("{}: no energy rows in the steady window", dir.display()))?;
-    // the compression columns, where energy.csv has them (runs since they were written)
-    let compression = (energy.first().is_some_and(|r| r.len() > 8))
-        .then(|| window_means(&energy, window, &[7, 8]))
-        .flatten();
+    let body_at_rest = match rest_dir.map(|d| d.join("energy.csv")) {
+        Some(path) if path.exists() => {
+            let (m, c) = power_means(&read_rows(&path)?, window).with_context(|| {
+                format!("{}: no energy rows in the steady window", path.display())
+            })?;
+            Some(RestPowers {
+                artificial_viscosity: m[0],
+                laminar_viscosity: m[1],
+                density_diffusion: m[2],
+                body_compression: c.as_ref().map(|c| c[0]),
+                wall_compression: c.as_ref().map(|c| c[1]),
+            })
+        }
+        _ => None,
+    };
     let start = run.motion.start;
     let at_rest = (start >= period)
         .then(|| window_means(&energy, (start - period, start), &[4, 5, 6]))
@@ -212,6 +257,7 @@ fn energy_budget(
         at_rest,
         body_compression: compression.as_ref().map(|c| c[0]),
         wall_compression: compression.as_ref().map(|c| c[1]),
+        body_at_rest,
     })
 }
 
@@ -492,7 +538,14 @@ fn analyse_job(
         .context("the forced mode is not among the case's modes")?;
     // every run writes energy.csv; jobs from before it was written have none
     let energy = if dir.join("energy.csv").exists() {
-        Some(energy_budget(run, &dir, &force_rows, forced)?)
+        let rest_dir = rest.map(|_| out.join(job.rest_folder()));
+        Some(energy_budget(
+            run,
+            &dir,
+            &force_rows,
+            forced,
+            rest_dir.as_deref(),
+        )?)
     } else {
         None
     };
@@ -736,6 +789,23 @@ fn print_report(r: &JobReport) {
                 "  energy: the body particles' own compression takes {b:.4e} W of the body's \
                  work, the walls' {w:.4e} W from the fluid"
             );
+        }
+        if let Some(at_rest) = &e.body_at_rest {
+            let mut line = format!(
+                "  energy, the motion's share (less {}): artificial viscosity {:.3e}, laminar \
+                 {:.3e}, density diffusion {:.3e}",
+                r.rest_run.as_deref().unwrap_or("the rest run"),
+                e.artificial_viscosity - at_rest.artificial_viscosity,
+                e.laminar_viscosity - at_rest.laminar_viscosity,
+                e.density_diffusion - at_rest.density_diffusion,
+            );
+            if let (Some(b), Some(rb)) = (e.body_compression, at_rest.body_compression) {
+                line += &format!(", the body's compression {:.3e}", b - rb);
+            }
+            if let (Some(w), Some(rw)) = (e.wall_compression, at_rest.wall_compression) {
+                line += &format!(", the walls' {:.3e}", w - rw);
+            }
+            println!("{line} W");
         }
     }
     for w in &r.waves {
