@@ -299,10 +299,14 @@ pub fn ensure_rest_run(
         let text = std::fs::read_to_string(&done)
             .with_context(|| format!("reading {}", done.display()))?;
         if let Ok(was) = serde_json::from_str::<RestDone>(&text) {
-            let then = serde_json::json!({ "": was.job, "fluid": was.scheme });
-            let now = serde_json::json!({ "": rest, "fluid": scheme_record(rc)? });
-            if let Some((key, then, now)) = first_difference(&then, &now, "") {
-                let key = key.trim_start_matches('.');
+            let job_change = first_difference(
+                &serde_json::to_value(&was.job)?,
+                &serde_json::to_value(&rest)?,
+                "",
+            );
+            let scheme = scheme_record(rc)?;
+            let change = job_change.or_else(|| first_difference(&was.scheme, &scheme, "fluid"));
+            if let Some((key, then, now)) = change {
                 bail!(
                     "{} in {} ran with {key} = {then} where the case now gives {now}; remove \
                      that folder to run it again, or give the changed case another --out",
@@ -620,20 +624,24 @@ fn changed_since_run(
     out: &Path,
 ) -> Result<Option<String>> {
     let was = &old.result;
-    if was.job != run.job {
-        let (key, then, now) = first_difference(
-            &serde_json::to_value(&was.job)?,
-            &serde_json::to_value(&run.job)?,
-            "",
+    let job_change = if was.job != run.job {
+        Some(
+            first_difference(
+                &serde_json::to_value(&was.job)?,
+                &serde_json::to_value(&run.job)?,
+                "",
+            )
+            .unwrap_or_default(),
         )
-        .unwrap_or_default();
-        return Ok(Some(format!(
-            "ran with {key} = {then} where the case now gives {now}"
-        )));
-    }
-    if let Some(then) = &old.scheme
-        && let Some((key, then, now)) = first_difference(then, &scheme_record(rc)?, "fluid")
-    {
+    } else {
+        None
+    };
+    let change = match (job_change, &old.scheme) {
+        (Some(c), _) => Some(c),
+        (None, Some(then)) => first_difference(then, &scheme_record(rc)?, "fluid"),
+        (None, None) => None,
+    };
+    if let Some((key, then, now)) = change {
         return Ok(Some(format!(
             "ran with {key} = {then} where the case now gives {now}"
         )));
@@ -682,6 +690,21 @@ fn rest_run_changed(rc: &RadiationCase, old: &JobReport) -> Option<String> {
 /// What to do about a finished job that [`changed_since_run`] finds changed.
 const RERUN_HINT: &str = "`run --rerun` runs it again from the start, or give the \
      changed case another --out";
+
+/// The report of a finished job in `out`, refused where the case no longer lays the job
+/// out as it ran ([`changed_since_run`]) or asks otherwise about its rest run
+/// ([`rest_run_changed`]): what `run` and a plain sweep read back.
+fn finished_report(rc: &RadiationCase, job: &Job, out: &Path) -> Result<JobReport> {
+    let report = read_report(out, job)?;
+    let place = format!("{} in {}", job.folder(), out.display());
+    if let Some(change) = changed_since_run(rc, &rc.run_for(job)?, &report, out)? {
+        bail!("{place} {change}; {RERUN_HINT}");
+    }
+    if let Some(change) = rest_run_changed(rc, &report) {
+        bail!("{place} {change}");
+    }
+    Ok(report)
+}
 
 /// Analyses a finished job again from its force history with this build's analysis
 /// (`sweep --reanalyse`), after checking that the case still lays the job out as it
@@ -855,18 +878,7 @@ pub fn run_one(
     if rerun || !job_dir(out, &job).join("result.json").exists() {
         return run_job(&rc, &job, out, resume && !rerun, quiet);
     }
-    let report = read_report(out, &job)?;
-    let run = rc.run_for(&job)?;
-    if let Some(change) = changed_since_run(&rc, &run, &report, out)? {
-        bail!(
-            "{} in {} {change}; {RERUN_HINT}",
-            job.folder(),
-            out.display()
-        );
-    }
-    if let Some(change) = rest_run_changed(&rc, &report) {
-        bail!("{} in {} {change}", job.folder(), out.display());
-    }
+    let report = finished_report(&rc, &job, out)?;
     if !quiet {
         println!(
             "{}: finished before, read back from its result.json (--rerun simulates it again)",
@@ -910,13 +922,7 @@ pub fn sweep(
     // into this case's tables; --reanalyse checks it in reanalyse_job
     if !reanalyse {
         for j in &finished {
-            let report = read_report(out, j)?;
-            if let Some(change) = changed_since_run(&rc, &rc.run_for(j)?, &report, out)? {
-                bail!("{} in {} {change}; {RERUN_HINT}", j.folder(), out.display());
-            }
-            if let Some(change) = rest_run_changed(&rc, &report) {
-                bail!("{} in {} {change}", j.folder(), out.display());
-            }
+            finished_report(&rc, j, out)?;
         }
     }
     // with --reanalyse nothing is simulated: the unfinished jobs are left out
