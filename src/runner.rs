@@ -126,15 +126,31 @@ impl Runner {
                 .map_err(anyhow::Error::from)?;
             driver.load(&state.driver)?;
         }
+        if resume {
+            // every series must have the columns this run writes before any is cut back
+            for (name, header) in series {
+                let path = out.join(name);
+                let f = File::open(&path)
+                    .with_context(|| format!("--resume: {} is missing", path.display()))?;
+                let mut first = String::new();
+                std::io::BufRead::read_line(&mut std::io::BufReader::new(f), &mut first)?;
+                let wanted = header.join(",");
+                if first.trim_end() != wanted {
+                    bail!(
+                        "--resume: {} has the columns `{}` where this run writes `{wanted}`: \
+                         it was started by another build or from a case with other outputs; \
+                         resume it with those, or start it again without --resume",
+                        path.display(),
+                        first.trim_end()
+                    );
+                }
+            }
+        }
         let mut opened = Vec::new();
         for (k, (name, header)) in series.iter().enumerate() {
             let path = out.join(name);
             let writer = if resume {
-                let f = OpenOptions::new()
-                    .read(true)
-                    .write(true)
-                    .open(&path)
-                    .with_context(|| format!("--resume: {} is missing", path.display()))?;
+                let f = OpenOptions::new().write(true).open(&path)?;
                 let len = *state
                     .series_lengths
                     .get(k)

@@ -106,6 +106,32 @@ fn resumed_run_equals_uninterrupted_run_byte_for_byte() {
 }
 
 #[test]
+fn resume_with_other_output_columns_is_refused() {
+    // a run stopped at its checkpoint, resumed from a case that adds a pressure probe:
+    // the rows would not fit the header already written
+    let dir = common::temp_dir("sim", "resume-columns");
+    let short = dir.join("short.toml");
+    std::fs::write(&short, tank_case(0.6, "")).unwrap();
+    let o = simulate(&short, &dir.join("b"), &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let more = dir.join("more.toml");
+    let probe = "\n[[pressure_probes]]\nname = \"deep\"\nat = [0.5, 0.05, 0.2]\n";
+    std::fs::write(&more, tank_case(1.0, "") + probe).unwrap();
+    let before = std::fs::read(dir.join("b/probes.csv")).unwrap();
+    let o = simulate(&more, &dir.join("b"), &["--resume"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "resumed with other columns");
+    for needle in ["probes.csv", "time,p_mid,eta_centre", "p_deep"] {
+        assert!(err.contains(needle), "message lacks `{needle}`: {err}");
+    }
+    assert_eq!(
+        std::fs::read(dir.join("b/probes.csv")).unwrap(),
+        before,
+        "the refused resume changed probes.csv"
+    );
+}
+
+#[test]
 fn resume_without_checkpoint_is_refused() {
     let dir = common::temp_dir("sim", "no-ck");
     let case = dir.join("c.toml");
