@@ -691,9 +691,14 @@ impl Simulation {
         let Some(coefficient) = self.scheme.shifting else {
             return;
         };
-        let s = crate::cpu::shifting::Shifting::with_coefficient(coefficient);
+        let s = crate::cpu::shifting::Shifting::for_lattice(
+            coefficient,
+            &self.constants.kernel,
+            self.constants.dx,
+        );
         crate::cpu::shifting::shifts(
             &self.cpu.view,
+            self.cpu.ghosts(),
             &self.parts,
             &self.constants.kernel,
             &s,

@@ -146,6 +146,12 @@ impl CpuEvaluator {
         Ok(())
     }
 
+    /// The periodic and mirrored images of the last evaluation (the view's entries
+    /// past the particle count).
+    pub fn ghosts(&self) -> &[Ghost] {
+        &self.ghosts
+    }
+
     /// Bytes held by the evaluator's buffers (view, ghosts, pair sums).
     pub fn memory_bytes(&self) -> usize {
         self.view.memory_bytes()

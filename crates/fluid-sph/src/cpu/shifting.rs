@@ -6,14 +6,26 @@
 //! hull's corners and waterline) instead of letting disorder turn into noise.
 //!
 //! At the free surface the concentration gradient points out of the fluid and must not
-//! be followed: particles whose divergence of position ∇·r_i = −Σ_j V_j r_ij·∇_iW_ij
-//! (2.94 inside a lattice with h = 1.3 dx, 2.03 in its surface layer, 2.88 one layer
-//! down; [`Shifting::with_coefficient`] takes 2.5) is below `surface_threshold`
-//! are not shifted.
+//! be followed. A particle's divergence of position ∇·r_i = −Σ_j V_j r_ij·∇_iW_ij (3
+//! inside, less where the kernel is cut by the surface) sorts the fluid in three:
+//! - *surface* particles, ∇·r_i below [`Shifting::surface_threshold`], are not shifted;
+//! - *near-surface* particles, those with a surface particle within the kernel's reach,
+//!   are shifted only along the surface: the component of δr_i along the outward
+//!   normal n_i = −∇(∇·r)_i/|∇(∇·r)_i| is removed (Lind et al.'s free-surface
+//!   treatment, with the near-surface band of Sun et al. 2017, Comput. Phys. Commun.
+//!   215, 32). Their cut kernels give them a concentration gradient towards the surface
+//!   even on a perfect lattice: followed, it would push the layers under the surface
+//!   up into it;
+//! - the rest are shifted in full.
+//!
+//! The threshold depends on h/dx: on a lattice the surface layer has ∇·r = 2.03 and
+//! the next 2.88 at h = 1.3 dx, 1.87 and 2.57 at h = 2 dx.
+//! [`Shifting::for_lattice`] puts it half-way between the two for the h and dx in use.
 
 use rayon::prelude::*;
 
 use crate::cpu::view::View;
+use crate::ghosts::Ghost;
 use crate::kernel::Wendland;
 use crate::particles::{Kind, Particles};
 
@@ -29,82 +41,170 @@ pub struct Shifting {
 }
 
 impl Shifting {
-    /// Shifting with coefficient A, the free-surface threshold ∇·r < 2.5 (between the
-    /// lattice's surface layer and the one below it, see the module notes) and shifts
-    /// of at most 0.1 h.
-    pub const fn with_coefficient(coefficient: f64) -> Self {
+    /// Shifting with coefficient A for the kernel and spacing in use: the free-surface
+    /// threshold half-way between the ∇·r of a lattice's surface layer and of the
+    /// layer below it ([`lattice_divergence`]), and shifts of at most 0.1 h.
+    pub fn for_lattice(coefficient: f64, kernel: &Wendland, dx: f64) -> Self {
+        let surface = lattice_divergence(kernel, dx, 0);
+        let below = lattice_divergence(kernel, dx, 1);
         Self {
             coefficient,
-            surface_threshold: 2.5,
+            surface_threshold: 0.5 * (surface + below),
             max_fraction_of_h: 0.1,
         }
     }
 }
 
-/// The shift of every real particle (zero for boundary and free-surface particles) from
-/// the configuration in `view`, for a step of `dt`.
+/// ∇·r of a particle in layer `layer` (0: the surface layer) under the flat free
+/// surface of a half-space cubic lattice of spacing `dx`, at rest density (V = dx³).
+pub fn lattice_divergence(kernel: &Wendland, dx: f64, layer: usize) -> f64 {
+    let reach = (kernel.support() / dx).ceil() as i64;
+    let support2 = kernel.support() * kernel.support();
+    let mut div = 0.0;
+    for a in -reach..=reach {
+        for b in -reach..=reach {
+            // neighbours from the surface layer (c = −layer above) down to the reach
+            for c in -(layer as i64)..=reach {
+                let r = [a as f64 * dx, b as f64 * dx, c as f64 * dx];
+                let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+                if r2 == 0.0 || r2 >= support2 {
+                    continue;
+                }
+                div -= r2 * kernel.gradient_factor(r2.sqrt()) * dx * dx * dx;
+            }
+        }
+    }
+    div
+}
+
+/// Sums over the neighbours of view entry `vi` within the support: `visit(j, r_ij, r²)`
+/// for every other entry j (fluid and, with `boundary`, boundary entries too).
+fn for_neighbours(
+    view: &View,
+    vi: usize,
+    support2: f64,
+    boundary: bool,
+    mut visit: impl FnMut(usize, [f64; 3], f64),
+) {
+    let grid = view.grid.expect("view built");
+    let ci = view.cell[vi];
+    let corner_i = grid.corner(ci);
+    let xi = [
+        corner_i[0] + view.ox[vi] as f64,
+        corner_i[1] + view.oy[vi] as f64,
+        corner_i[2] + view.oz[vi] as f64,
+    ];
+    let r = grid.radius as i32;
+    let sets: &[bool] = if boundary { &[false, true] } else { &[false] };
+    for dz in -r..=r {
+        for dy in -r..=r {
+            for &b in sets {
+                for j in view.row(ci, dy, dz, b) {
+                    if j == vi {
+                        continue;
+                    }
+                    let corner = grid.corner(view.cell[j]);
+                    let rij = [
+                        xi[0] - corner[0] - view.ox[j] as f64,
+                        xi[1] - corner[1] - view.oy[j] as f64,
+                        xi[2] - corner[2] - view.oz[j] as f64,
+                    ];
+                    let r2 = rij[0] * rij[0] + rij[1] * rij[1] + rij[2] * rij[2];
+                    if r2 >= support2 || r2 == 0.0 {
+                        continue;
+                    }
+                    visit(j, rij, r2);
+                }
+            }
+        }
+    }
+}
+
+/// The shift of every real particle (zero for boundary and free-surface particles,
+/// along the surface only for near-surface ones) from the configuration in `view`,
+/// whose periodic and mirrored images are `ghosts`, for a step of `dt`.
 pub fn shifts(
     view: &View,
+    ghosts: &[Ghost],
     parts: &Particles,
     kernel: &Wendland,
     s: &Shifting,
     dt: f64,
     out: &mut Vec<[f64; 3]>,
 ) {
-    let grid = view.grid.expect("view built");
     let h = kernel.h;
     let support2 = kernel.support() * kernel.support();
     let limit = s.max_fraction_of_h * h;
+    let n = parts.len();
+    // pass 1: concentration gradient and ∇·r of every real fluid particle
+    let measures: Vec<([f64; 3], f64)> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            if parts.kind[i] != Kind::Fluid {
+                return ([0.0; 3], f64::INFINITY);
+            }
+            let (mut grad, mut div) = ([0.0f64; 3], 0.0f64);
+            for_neighbours(
+                view,
+                view.view_of[i] as usize,
+                support2,
+                true,
+                |j, rij, r2| {
+                    let f = kernel.gradient_factor(r2.sqrt()) * view.vol[j] as f64;
+                    for a in 0..3 {
+                        grad[a] += rij[a] * f;
+                    }
+                    div -= r2 * f;
+                },
+            );
+            (grad, div)
+        })
+        .collect();
+    // ∇·r of a view entry: its real particle's (ghosts copy one)
+    let div_of = |j: usize| -> f64 {
+        let src = view.src[j] as usize;
+        let master = if src < n {
+            src
+        } else {
+            ghosts[src - n].src as usize
+        };
+        measures[master].1
+    };
+    // pass 2: the shift, limited to the surface's plane near it
     out.clear();
-    out.resize(parts.len(), [0.0; 3]);
+    out.resize(n, [0.0; 3]);
     out.par_iter_mut().enumerate().for_each(|(i, d)| {
-        if parts.kind[i] != Kind::Fluid {
+        let (grad, div) = measures[i];
+        if parts.kind[i] != Kind::Fluid || div < s.surface_threshold {
             return;
         }
         let vi = view.view_of[i] as usize;
-        let ci = view.cell[vi];
-        let corner_i = grid.corner(ci);
-        let xi = [
-            corner_i[0] + view.ox[vi] as f64,
-            corner_i[1] + view.oy[vi] as f64,
-            corner_i[2] + view.oz[vi] as f64,
-        ];
-        let r = grid.radius as i32;
-        let (mut grad, mut div) = ([0.0f64; 3], 0.0f64);
-        for dz in -r..=r {
-            for dy in -r..=r {
-                for boundary in [false, true] {
-                    for j in view.row(ci, dy, dz, boundary) {
-                        if j == vi {
-                            continue;
-                        }
-                        let corner = grid.corner(view.cell[j]);
-                        let rij = [
-                            xi[0] - corner[0] - view.ox[j] as f64,
-                            xi[1] - corner[1] - view.oy[j] as f64,
-                            xi[2] - corner[2] - view.oz[j] as f64,
-                        ];
-                        let r2 = rij[0] * rij[0] + rij[1] * rij[1] + rij[2] * rij[2];
-                        if r2 >= support2 || r2 == 0.0 {
-                            continue;
-                        }
-                        let f = kernel.gradient_factor(r2.sqrt()) * view.vol[j] as f64;
-                        for a in 0..3 {
-                            grad[a] += rij[a] * f;
-                        }
-                        div -= r2 * f;
-                    }
-                }
+        let mut near_surface = false;
+        let mut grad_div = [0.0f64; 3];
+        for_neighbours(view, vi, support2, false, |j, rij, r2| {
+            let dj = div_of(j);
+            near_surface |= dj < s.surface_threshold;
+            let f = kernel.gradient_factor(r2.sqrt()) * view.vol[j] as f64 * (dj - div);
+            for a in 0..3 {
+                grad_div[a] += rij[a] * f;
             }
-        }
-        if div < s.surface_threshold {
-            return;
-        }
+        });
         let v = parts.vel[i];
         let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
         let scale = -s.coefficient * h * speed * dt;
         let mut shift = [scale * grad[0], scale * grad[1], scale * grad[2]];
-        let len = (shift[0] * shift[0] + shift[1] * shift[1] + shift[2] * shift[2]).sqrt();
+        if near_surface {
+            let g = norm(grad_div);
+            if g > 0.0 {
+                let along =
+                    (shift[0] * grad_div[0] + shift[1] * grad_div[1] + shift[2] * grad_div[2])
+                        / (g * g);
+                for a in 0..3 {
+                    shift[a] -= along * grad_div[a];
+                }
+            }
+        }
+        let len = norm(shift);
         if len > limit {
             for c in shift.iter_mut() {
                 *c *= limit / len;
@@ -114,23 +214,27 @@ pub fn shifts(
     });
 }
 
+fn norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::eos::Tait;
     use crate::ghosts::{Axis, DomainCondition, make_ghosts};
 
-    const SETTINGS: Shifting = Shifting::with_coefficient(2.0);
-
-    /// An n×n×n lattice of spacing 1 moving at 1 m/s, periodic along the axes given;
-    /// particle `moved` displaced by `offset`. Returns the shifts for dt = 0.01.
+    /// An n×n×n lattice of spacing 1 moving at 1 m/s, periodic along the axes given,
+    /// with smoothing length `h`; particle `moved` displaced by `offset`. Returns the
+    /// shifts for dt = 0.01 with A = 2.
     fn lattice_shifts(
         n: usize,
+        h: f64,
         periodic: &[Axis],
         moved: usize,
         offset: [f64; 3],
     ) -> Vec<[f64; 3]> {
-        let kernel = Wendland::new(1.3);
+        let kernel = Wendland::new(h);
         let eos = Tait::new(1000.0, 20.0, 7.0);
         let mut parts = Particles::default();
         for k in 0..n {
@@ -158,24 +262,21 @@ mod tests {
         view.build(&parts, &ghosts, &eos, kernel.support(), 1)
             .expect("view");
         let mut out = Vec::new();
-        shifts(&view, &parts, &kernel, &SETTINGS, 0.01, &mut out);
+        let settings = Shifting::for_lattice(2.0, &kernel, 1.0);
+        shifts(&view, &ghosts, &parts, &kernel, &settings, 0.01, &mut out);
         out
-    }
-
-    fn norm(v: [f64; 3]) -> f64 {
-        (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
     }
 
     #[test]
     fn a_regular_lattice_is_left_alone_and_a_displaced_particle_is_pushed_back() {
         let all = [Axis::X, Axis::Y, Axis::Z];
         let n = 8;
-        let still = lattice_shifts(n, &all, 0, [0.0; 3]);
+        let still = lattice_shifts(n, 1.3, &all, 0, [0.0; 3]);
         let largest = still.iter().map(|s| norm(*s)).fold(0.0, f64::max);
         assert!(largest < 1e-6, "shift on a perfect lattice: {largest:e}");
         // displace one interior particle by 0.2 dx along x: it is shifted back along −x
         let moved = 4 * n * n + 4 * n + 4;
-        let s = lattice_shifts(n, &all, moved, [0.2, 0.0, 0.0])[moved];
+        let s = lattice_shifts(n, 1.3, &all, moved, [0.2, 0.0, 0.0])[moved];
         assert!(s[0] < 0.0, "shift {s:?} does not point back");
         assert!(s[1].abs() < 1e-6 * s[0].abs() + 1e-9 && s[2].abs() < 1e-6 * s[0].abs() + 1e-9);
         // and by no more than the guard, 0.1 h
@@ -183,19 +284,61 @@ mod tests {
     }
 
     #[test]
-    fn free_surface_particles_are_not_shifted() {
-        // periodic in x and y, free at the bottom and top faces
-        let n = 8;
-        let s = lattice_shifts(n, &[Axis::X, Axis::Y], 0, [0.0; 3]);
-        for (i, shift) in s.iter().enumerate() {
-            let layer = i / (n * n);
-            if layer == 0 || layer == n - 1 {
-                assert_eq!(*shift, [0.0; 3], "surface particle {i} shifted");
+    fn free_surface_particles_are_not_shifted_and_those_under_them_only_along_it() {
+        // periodic in x and y, free at the bottom and top faces; 12 layers, so the
+        // kernel's reach (2h ≤ 4 dx) leaves an interior between the two surfaces
+        let n = 12;
+        for h in [1.3, 2.0] {
+            let s = lattice_shifts(n, h, &[Axis::X, Axis::Y], 0, [0.0; 3]);
+            for (i, shift) in s.iter().enumerate() {
+                let layer = i / (n * n);
+                if layer == 0 || layer == n - 1 {
+                    assert_eq!(*shift, [0.0; 3], "h {h}: surface particle {i} shifted");
+                }
+                // the layers under a surface have a concentration gradient towards it
+                // on a perfect lattice, and must not follow it
+                assert!(
+                    norm(*shift) < 1e-6,
+                    "h {h}: particle {i} (layer {layer}) shifted by {shift:?}"
+                );
             }
+            // a particle one layer under the top displaced along the surface is pushed
+            // back along it, not up out of its layer
+            let moved = (n - 2) * n * n + 5 * n + 5;
+            let d = lattice_shifts(n, h, &[Axis::X, Axis::Y], moved, [0.2, 0.0, 0.0])[moved];
+            assert!(
+                d[0] < 0.0,
+                "h {h}: near-surface shift {d:?} does not point back"
+            );
+            assert!(
+                d[2].abs() < 0.1 * d[0].abs(),
+                "h {h}: near-surface shift {d:?} leaves the surface's plane"
+            );
+            // deeper down a displaced particle is shifted in full
+            let deep = (n / 2) * n * n + 5 * n + 5;
+            let d = lattice_shifts(n, h, &[Axis::X, Axis::Y], deep, [0.0, 0.0, 0.2])[deep];
+            assert!(
+                d[2] < 0.0,
+                "h {h}: interior shift {d:?} does not point back"
+            );
         }
-        // the layer under the surface feels the concentration gradient and is shifted
-        // towards the surface, not out of the fluid
-        let below_top = (n - 2) * n * n;
-        assert!(s[below_top][2] > 0.0, "{:?}", s[below_top]);
+    }
+
+    #[test]
+    fn the_surface_threshold_lies_between_the_lattice_surface_layer_and_the_next() {
+        for h in [1.3, 1.5, 2.0, 2.25] {
+            let kernel = Wendland::new(h);
+            let t = Shifting::for_lattice(2.0, &kernel, 1.0).surface_threshold;
+            let [top, next, inside] = [0, 1, 8].map(|l| lattice_divergence(&kernel, 1.0, l));
+            assert!(
+                top < t && t < next && next < inside,
+                "h {h}: {top} < {t} < {next} < {inside}"
+            );
+            // the full kernel gives ∇·r = 3 to the lattice's summation error
+            assert!((inside - 3.0).abs() < 0.05 * 3.0, "h {h}: inside {inside}");
+            // and the spacing scales out
+            let scaled = Shifting::for_lattice(2.0, &Wendland::new(0.1 * h), 0.1).surface_threshold;
+            assert!((scaled - t).abs() < 1e-9, "h {h}: {scaled} against {t}");
+        }
     }
 }
