@@ -22,6 +22,8 @@
 //! the next 2.88 at h = 1.3 dx, 1.87 and 2.57 at h = 2 dx.
 //! [`Shifting::for_lattice`] puts it half-way between the two for the h and dx in use.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use rayon::prelude::*;
 
 use crate::cpu::view::View;
@@ -160,16 +162,32 @@ pub fn shifts(
             (grad, div)
         })
         .collect();
-    // ∇·r of a view entry: its real particle's (ghosts copy one)
-    let div_of = |j: usize| -> f64 {
+    // the real particle of a view entry (ghosts copy one)
+    let master = |j: usize| -> usize {
         let src = view.src[j] as usize;
-        let master = if src < n {
+        if src < n {
             src
         } else {
             ghosts[src - n].src as usize
-        };
-        measures[master].1
+        }
     };
+    let div_of = |j: usize| measures[master(j)].1;
+    // the near-surface band: every fluid particle within the reach of a surface one,
+    // marked from the surface particles (a thin layer) rather than searched for by all
+    let near: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
+    (0..n).into_par_iter().for_each(|i| {
+        if parts.kind[i] == Kind::Fluid && measures[i].1 < s.surface_threshold {
+            for_neighbours(
+                view,
+                view.view_of[i] as usize,
+                support2,
+                false,
+                |j, _, _| {
+                    near[master(j)].store(true, Ordering::Relaxed);
+                },
+            );
+        }
+    });
     // pass 2: the shift, limited to the surface's plane near it
     out.clear();
     out.resize(n, [0.0; 3]);
@@ -178,22 +196,26 @@ pub fn shifts(
         if parts.kind[i] != Kind::Fluid || div < s.surface_threshold {
             return;
         }
-        let vi = view.view_of[i] as usize;
-        let mut near_surface = false;
-        let mut grad_div = [0.0f64; 3];
-        for_neighbours(view, vi, support2, false, |j, rij, r2| {
-            let dj = div_of(j);
-            near_surface |= dj < s.surface_threshold;
-            let f = kernel.gradient_factor(r2.sqrt()) * view.vol[j] as f64 * (dj - div);
-            for a in 0..3 {
-                grad_div[a] += rij[a] * f;
-            }
-        });
         let v = parts.vel[i];
         let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
         let scale = -s.coefficient * h * speed * dt;
         let mut shift = [scale * grad[0], scale * grad[1], scale * grad[2]];
-        if near_surface {
+        if near[i].load(Ordering::Relaxed) {
+            // the outward normal is −∇(∇·r), by the SPH gradient over the fluid
+            let mut grad_div = [0.0f64; 3];
+            for_neighbours(
+                view,
+                view.view_of[i] as usize,
+                support2,
+                false,
+                |j, rij, r2| {
+                    let f =
+                        kernel.gradient_factor(r2.sqrt()) * view.vol[j] as f64 * (div_of(j) - div);
+                    for a in 0..3 {
+                        grad_div[a] += rij[a] * f;
+                    }
+                },
+            );
             let g = norm(grad_div);
             if g > 0.0 {
                 let along =
