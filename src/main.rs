@@ -230,6 +230,9 @@ enum Validation {
         /// Smoothing length over particle spacing, h/dx [1.3, the solver's default].
         #[arg(long)]
         h_coefficient: Option<f64>,
+        /// Particle shifting with coefficient A (usually 2) [off].
+        #[arg(long)]
+        shifting: Option<f64>,
         /// No progress display.
         #[arg(long)]
         quiet: bool,
@@ -421,6 +424,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 viscosity,
                 alpha,
                 h_coefficient,
+                shifting,
                 quiet,
             } => {
                 for (name, v) in [
@@ -450,6 +454,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                         diffusion: diffusion_arg(&diffusion)?,
                         alpha,
                         h_coefficient,
+                        shifting,
                     },
                     viscosity,
                     quiet,

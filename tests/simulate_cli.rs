@@ -229,7 +229,7 @@ fn dam_break_validation_refuses_a_smoothing_length_out_of_range_naming_it() {
     }
 }
 
-/// `validate standing-wave --alpha` and `--h-coefficient` go through the scheme's own
+/// `validate standing-wave --alpha`, `--h-coefficient` and `--shifting` go through the scheme's own
 /// check, whose message names the key, before anything runs.
 #[test]
 fn standing_wave_validation_refuses_a_scheme_out_of_range_naming_it() {
@@ -237,6 +237,7 @@ fn standing_wave_validation_refuses_a_scheme_out_of_range_naming_it() {
         ("--alpha", "-0.1", "fluid.alpha"),
         ("--alpha", "nan", "fluid.alpha"),
         ("--h-coefficient", "3", "fluid.h_coefficient"),
+        ("--shifting", "-2", "fluid.shifting"),
     ] {
         let err = common::refused(
             common::bin()

@@ -298,6 +298,8 @@ pub struct WaveScheme {
     pub alpha: Option<f64>,
     /// h/dx [the scheme's default].
     pub h_coefficient: Option<f64>,
+    /// Particle shifting's coefficient A [off].
+    pub shifting: Option<f64>,
 }
 
 /// A linear standing wave (λ = `wavelength`, amplitude `amplitude`, half a wavelength
@@ -323,9 +325,10 @@ pub fn standing_wave(
     if let Some(c) = choice.h_coefficient {
         base_scheme.h_coefficient = c;
     }
-    base_scheme
-        .validate()
-        .map_err(|e| anyhow::anyhow!("the scheme of --alpha and --h-coefficient: {e}"))?;
+    base_scheme.shifting = choice.shifting;
+    base_scheme.validate().map_err(|e| {
+        anyhow::anyhow!("the scheme of --alpha, --h-coefficient and --shifting: {e}")
+    })?;
     let g = base_scheme.gravity;
     let k = wave.wavenumber();
     let run = |nu: f64| -> Result<WaveDecay> {
@@ -344,12 +347,13 @@ pub fn standing_wave(
         Ok(decay)
     };
     println!(
-        "standing wave: λ = {wavelength} m, a = {amplitude} m, depth {} m, dx = {:.5} m (λ/dx = {:.0}, the spacing nearest --dx {dx} that fills λ), {diffusion:?} diffusion, α = {}, h = {} dx, {periods} periods after {:.2} s at rest",
+        "standing wave: λ = {wavelength} m, a = {amplitude} m, depth {} m, dx = {:.5} m (λ/dx = {:.0}, the spacing nearest --dx {dx} that fills λ), {diffusion:?} diffusion, α = {}, h = {} dx, shifting {:?}, {periods} periods after {:.2} s at rest",
         wave.depth(),
         wave.dx,
         wavelength / wave.dx,
         base_scheme.alpha,
         base_scheme.h_coefficient,
+        base_scheme.shifting,
         wave.settle
     );
     let base = run(0.0)?;
