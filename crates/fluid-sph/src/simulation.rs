@@ -118,6 +118,9 @@ pub struct Simulation {
     saved_vel: Vec<[f64; 3]>,
     saved_rho: Vec<f64>,
     shift: Vec<[f64; 3]>,
+    /// Shifting's settings for this kernel and spacing, worked out once (a lattice sum);
+    /// the coefficient is the scheme's, read at each step.
+    lattice_shifting: crate::cpu::shifting::Shifting,
     body_force: Vec<[f64; 3]>,
     dt_floor: f64,
     /// The whole step on the GPU, when the GPU backend was chosen and the case allows
@@ -194,6 +197,11 @@ impl Simulation {
             )?;
             g.check_limits(parts.len(), grid.keys())?;
         }
+        let lattice_shifting = crate::cpu::shifting::Shifting::for_lattice(
+            setup.scheme.shifting.unwrap_or(0.0),
+            &constants.kernel,
+            constants.dx,
+        );
         let mut sim = Self {
             scheme: setup.scheme,
             constants,
@@ -211,6 +219,7 @@ impl Simulation {
             saved_vel: Vec::new(),
             saved_rho: Vec::new(),
             shift: Vec::new(),
+            lattice_shifting,
             dt_floor,
             resident: None,
             host_stale: false,
@@ -691,11 +700,10 @@ impl Simulation {
         let Some(coefficient) = self.scheme.shifting else {
             return;
         };
-        let s = crate::cpu::shifting::Shifting::for_lattice(
+        let s = crate::cpu::shifting::Shifting {
             coefficient,
-            &self.constants.kernel,
-            self.constants.dx,
-        );
+            ..self.lattice_shifting
+        };
         crate::cpu::shifting::shifts(
             &self.cpu.view,
             self.cpu.ghosts(),
