@@ -298,22 +298,16 @@ pub fn ensure_rest_run(
     if done.exists() {
         let text = std::fs::read_to_string(&done)
             .with_context(|| format!("reading {}", done.display()))?;
-        if let Ok(was) = serde_json::from_str::<RestDone>(&text) {
-            let job_change = first_difference(
-                &serde_json::to_value(&was.job)?,
-                &serde_json::to_value(&rest)?,
-                "",
+        if let Ok(was) = serde_json::from_str::<RestDone>(&text)
+            && let Some((key, then, now)) =
+                job_or_scheme_change(rc, &was.job, &rest, Some(&was.scheme))?
+        {
+            bail!(
+                "{} in {} ran with {key} = {then} where the case now gives {now}; remove \
+                 that folder to run it again, or give the changed case another --out",
+                job.rest_folder(),
+                out.display()
             );
-            let scheme = scheme_record(rc)?;
-            let change = job_change.or_else(|| first_difference(&was.scheme, &scheme, "fluid"));
-            if let Some((key, then, now)) = change {
-                bail!(
-                    "{} in {} ran with {key} = {then} where the case now gives {now}; remove \
-                     that folder to run it again, or give the changed case another --out",
-                    job.rest_folder(),
-                    out.display()
-                );
-            }
         }
     } else {
         let run = rc.run_for(&rest)?;
@@ -581,6 +575,27 @@ fn read_report(out: &Path, job: &Job) -> Result<JobReport> {
 }
 
 /// The first key (dotted path) at which two JSON values differ, with both values.
+/// The first key (with its old and new values) in which a finished run's job, or the
+/// `[fluid]` settings it recorded (none in folders from before they were), differ from
+/// what the case now gives for `job`; the job is compared first.
+fn job_or_scheme_change(
+    rc: &RadiationCase,
+    was_job: &Job,
+    job: &Job,
+    was_scheme: Option<&serde_json::Value>,
+) -> Result<Option<(String, String, String)>> {
+    let job_change = first_difference(
+        &serde_json::to_value(was_job)?,
+        &serde_json::to_value(job)?,
+        "",
+    );
+    Ok(match (job_change, was_scheme) {
+        (Some(change), _) => Some(change),
+        (None, Some(then)) => first_difference(then, &scheme_record(rc)?, "fluid"),
+        (None, None) => None,
+    })
+}
+
 fn first_difference(
     a: &serde_json::Value,
     b: &serde_json::Value,
@@ -624,24 +639,9 @@ fn changed_since_run(
     out: &Path,
 ) -> Result<Option<String>> {
     let was = &old.result;
-    let job_change = if was.job != run.job {
-        Some(
-            first_difference(
-                &serde_json::to_value(&was.job)?,
-                &serde_json::to_value(&run.job)?,
-                "",
-            )
-            .unwrap_or_default(),
-        )
-    } else {
-        None
-    };
-    let change = match (job_change, &old.scheme) {
-        (Some(c), _) => Some(c),
-        (None, Some(then)) => first_difference(then, &scheme_record(rc)?, "fluid"),
-        (None, None) => None,
-    };
-    if let Some((key, then, now)) = change {
+    if let Some((key, then, now)) =
+        job_or_scheme_change(rc, &was.job, &run.job, old.scheme.as_ref())?
+    {
         return Ok(Some(format!(
             "ran with {key} = {then} where the case now gives {now}"
         )));
