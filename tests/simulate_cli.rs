@@ -181,6 +181,11 @@ fn bad_fluid_input_names_the_key() {
             "fluid.shifting",
         ),
         (
+            "shifting correction without shifting",
+            tank_case(1.0, "shifting_correction = true"),
+            "fluid.shifting_correction",
+        ),
+        (
             "face",
             tank_case(1.0, "").replace("\"-z\"]", "\"down\"]"),
             "tank.walls[2]",

@@ -574,7 +574,6 @@ fn read_report(out: &Path, job: &Job) -> Result<JobReport> {
     .with_context(|| format!("parsing {}", p.display()))
 }
 
-/// The first key (dotted path) at which two JSON values differ, with both values.
 /// The first key (with its old and new values) in which a finished run's job, or the
 /// `[fluid]` settings it recorded (none in folders from before they were), differ from
 /// what the case now gives for `job`; the job is compared first.
@@ -596,6 +595,7 @@ fn job_or_scheme_change(
     })
 }
 
+/// The first key (dotted path) at which two JSON values differ, with both values.
 fn first_difference(
     a: &serde_json::Value,
     b: &serde_json::Value,

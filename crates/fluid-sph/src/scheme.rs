@@ -181,6 +181,13 @@ pub struct SchemeSpec {
     /// none [none]. DualSPHysics's usual value is 2.
     #[serde(default)]
     pub shifting: Option<f64>,
+    /// With shifting, correct a shifted particle's density and velocity to first order
+    /// for where it moved (Lind et al. 2012, the hydrodynamic variables' Taylor
+    /// correction; `cpu::shifting::taylor_corrections`) [false: keep them, as
+    /// DualSPHysics does]. Left out of a run's record while false, so runs from before
+    /// it existed compare equal.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub shifting_correction: bool,
 }
 
 impl SchemeSpec {
@@ -212,6 +219,7 @@ impl SchemeSpec {
             backend: crate::gpu::Backend::default(),
             gpu_whole_step: true,
             shifting: None,
+            shifting_correction: false,
         }
     }
 
@@ -297,6 +305,12 @@ impl SchemeSpec {
             return Err(SphError::invalid(
                 "fluid.shifting",
                 format!("must lie in (0, 10] (got {a})"),
+            ));
+        }
+        if self.shifting_correction && self.shifting.is_none() {
+            return Err(SphError::invalid(
+                "fluid.shifting_correction",
+                "corrects shifted particles, so it needs fluid.shifting (a coefficient, e.g. 2.0)",
             ));
         }
         if self.cfl > 1.0 {

@@ -118,6 +118,8 @@ pub struct Simulation {
     saved_vel: Vec<[f64; 3]>,
     saved_rho: Vec<f64>,
     shift: Vec<[f64; 3]>,
+    /// The Taylor corrections (Δρ, Δv) of the shifted particles, when asked for.
+    shift_correction: Vec<(f64, [f64; 3])>,
     /// Shifting's settings for this kernel and spacing, worked out once (a lattice sum);
     /// the coefficient is the scheme's, read at each step.
     lattice_shifting: crate::cpu::shifting::Shifting,
@@ -219,6 +221,7 @@ impl Simulation {
             saved_vel: Vec::new(),
             saved_rho: Vec::new(),
             shift: Vec::new(),
+            shift_correction: Vec::new(),
             lattice_shifting,
             dt_floor,
             resident: None,
@@ -713,6 +716,24 @@ impl Simulation {
             dt,
             &mut self.shift,
         );
+        if self.scheme.shifting_correction {
+            crate::cpu::shifting::taylor_corrections(
+                &self.cpu.view,
+                &self.parts,
+                &self.constants.kernel,
+                &self.shift,
+                &mut self.shift_correction,
+            );
+            (&mut self.parts.rho, &mut self.parts.vel)
+                .into_par_iter()
+                .zip(self.shift_correction.par_iter())
+                .for_each(|((rho, v), (drho, dv))| {
+                    *rho += drho;
+                    for c in 0..3 {
+                        v[c] += dv[c];
+                    }
+                });
+        }
         self.parts
             .pos
             .par_iter_mut()

@@ -236,6 +236,50 @@ pub fn shifts(
     });
 }
 
+/// Lind et al.'s (2012) correction of a shifted particle's density and velocity: a
+/// particle moved by δr_i takes the values the fields have where it now is, to first
+/// order, ρ_i += δr_i·∇ρ_i and v_i += (δr_i·∇)v_i. Without it a particle keeps the
+/// density and velocity of where it was: shifted across the hydrostatic gradient it
+/// carries the wrong pressure, and across a shear it mixes momentum as a viscosity
+/// would. The gradients are ∇φ_i = Σ_j V_j (φ_j − φ_i) ∇_iW_ij over fluid neighbours,
+/// from the configuration in `view` (the one the shifts came from). Returns, for every
+/// real particle, (Δρ, Δv): zero where the shift is.
+pub fn taylor_corrections(
+    view: &View,
+    parts: &Particles,
+    kernel: &Wendland,
+    shifts: &[[f64; 3]],
+    out: &mut Vec<(f64, [f64; 3])>,
+) {
+    let support2 = kernel.support() * kernel.support();
+    out.clear();
+    out.resize(parts.len(), (0.0, [0.0; 3]));
+    out.par_iter_mut().enumerate().for_each(|(i, c)| {
+        let dr = shifts[i];
+        if parts.kind[i] != Kind::Fluid || dr == [0.0; 3] {
+            return;
+        }
+        let vi = view.view_of[i] as usize;
+        let (rho_i, v_i) = (
+            view.rho[vi] as f64,
+            [view.vx[vi] as f64, view.vy[vi] as f64, view.vz[vi] as f64],
+        );
+        // δr·∇φ = Σ_j V_j (φ_j − φ_i) (δr·r_ij) W'/r
+        let (mut drho, mut dv) = (0.0f64, [0.0f64; 3]);
+        for_neighbours(view, vi, support2, false, |j, rij, r2| {
+            let w = kernel.gradient_factor(r2.sqrt())
+                * view.vol[j] as f64
+                * (dr[0] * rij[0] + dr[1] * rij[1] + dr[2] * rij[2]);
+            drho += w * (view.rho[j] as f64 - rho_i);
+            let v_j = [view.vx[j] as f64, view.vy[j] as f64, view.vz[j] as f64];
+            for a in 0..3 {
+                dv[a] += w * (v_j[a] - v_i[a]);
+            }
+        });
+        *c = (drho, dv);
+    });
+}
+
 fn norm(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
@@ -342,6 +386,56 @@ mod tests {
             assert!(
                 d[2] < 0.0,
                 "h {h}: interior shift {d:?} does not point back"
+            );
+        }
+    }
+
+    #[test]
+    fn the_taylor_correction_gives_a_shifted_particle_the_linear_fields_values() {
+        // a 12³ lattice of spacing 1 with ρ = 1000 + 0.5 z and v = (0.1 z, 0, 0.02 x):
+        // the centre particle, shifted by δr, takes ρ and v from where it moved to, and
+        // one that is not shifted is left alone
+        let n = 12;
+        let eos = Tait::new(1000.0, 20.0, 7.0);
+        let mut parts = Particles::default();
+        for k in 0..n {
+            for j in 0..n {
+                for i in 0..n {
+                    let p = [i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5];
+                    let idx = parts.push(p, 1000.0 + 0.5 * p[2], 1000.0, Kind::Fluid);
+                    parts.vel[idx] = [0.1 * p[2], 0.0, 0.02 * p[0]];
+                }
+            }
+        }
+        let centre = (n / 2) * n * n + (n / 2) * n + n / 2;
+        let dr = [0.03, -0.02, 0.05];
+        let mut shifts = vec![[0.0; 3]; parts.len()];
+        shifts[centre] = dr;
+        for h in [1.3, 2.0] {
+            let kernel = Wendland::new(h);
+            let mut view = View::default();
+            view.build(&parts, &[], &eos, kernel.support(), 1)
+                .expect("view");
+            let mut out = Vec::new();
+            taylor_corrections(&view, &parts, &kernel, &shifts, &mut out);
+            let (drho, dv) = out[centre];
+            let (want_rho, want_v) = (0.5 * dr[2], [0.1 * dr[2], 0.0, 0.02 * dr[0]]);
+            // the lattice's kernel sums are exact to about 1 % (∇·r = 3 within 5 %)
+            assert!(
+                (drho - want_rho).abs() < 0.05 * want_rho,
+                "h {h}: Δρ {drho}"
+            );
+            for a in [0, 2] {
+                assert!(
+                    (dv[a] - want_v[a]).abs() < 0.05 * want_v[a].abs(),
+                    "h {h}: Δv {dv:?} against {want_v:?}"
+                );
+            }
+            assert!(dv[1].abs() < 1e-9, "h {h}: Δv_y {}", dv[1]);
+            assert_eq!(
+                out[centre + 1],
+                (0.0, [0.0; 3]),
+                "h {h}: unshifted particle"
             );
         }
     }
