@@ -233,6 +233,10 @@ enum Validation {
         /// Particle shifting with coefficient A (usually 2) [off].
         #[arg(long)]
         shifting: Option<f64>,
+        /// With --shifting, correct shifted particles' density and velocity for where
+        /// they moved (Lind et al.'s Taylor correction; fluid.shifting_correction).
+        #[arg(long)]
+        shifting_correction: bool,
         /// No progress display.
         #[arg(long)]
         quiet: bool,
@@ -425,6 +429,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 alpha,
                 h_coefficient,
                 shifting,
+                shifting_correction,
                 quiet,
             } => {
                 for (name, v) in [
@@ -455,6 +460,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                         alpha,
                         h_coefficient,
                         shifting,
+                        shifting_correction,
                     },
                     viscosity,
                     quiet,

@@ -234,8 +234,9 @@ fn dam_break_validation_refuses_a_smoothing_length_out_of_range_naming_it() {
     }
 }
 
-/// `validate standing-wave --alpha`, `--h-coefficient` and `--shifting` go through the scheme's own
-/// check, whose message names the key, before anything runs.
+/// `validate standing-wave --alpha`, `--h-coefficient`, `--shifting` and
+/// `--shifting-correction` go through the scheme's own check, whose message names the
+/// key, before anything runs.
 #[test]
 fn standing_wave_validation_refuses_a_scheme_out_of_range_naming_it() {
     for (arg, value, key) in [
@@ -252,4 +253,15 @@ fn standing_wave_validation_refuses_a_scheme_out_of_range_naming_it() {
         );
         assert!(err.contains(key), "{arg} {value}: {err}");
     }
+    // the Taylor correction corrects shifted particles, so it needs --shifting
+    let err = common::refused(
+        common::bin().args([
+            "validate",
+            "standing-wave",
+            "--quiet",
+            "--shifting-correction",
+        ]),
+        "--shifting-correction alone",
+    );
+    assert!(err.contains("fluid.shifting_correction"), "{err}");
 }

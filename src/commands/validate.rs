@@ -300,6 +300,8 @@ pub struct WaveScheme {
     pub h_coefficient: Option<f64>,
     /// Particle shifting's coefficient A [off].
     pub shifting: Option<f64>,
+    /// Lind et al.'s Taylor correction of shifted particles (needs `shifting`).
+    pub shifting_correction: bool,
 }
 
 /// A linear standing wave (λ = `wavelength`, amplitude `amplitude`, half a wavelength
@@ -326,8 +328,11 @@ pub fn standing_wave(
         base_scheme.h_coefficient = c;
     }
     base_scheme.shifting = choice.shifting;
+    base_scheme.shifting_correction = choice.shifting_correction;
     base_scheme.validate().map_err(|e| {
-        anyhow::anyhow!("the scheme of --alpha, --h-coefficient and --shifting: {e}")
+        anyhow::anyhow!(
+            "the scheme of --alpha, --h-coefficient, --shifting and --shifting-correction: {e}"
+        )
     })?;
     let g = base_scheme.gravity;
     let k = wave.wavenumber();
