@@ -79,46 +79,139 @@ pub fn lattice_divergence(kernel: &Wendland, dx: f64, layer: usize) -> f64 {
     div
 }
 
-/// Sums over the neighbours of view entry `vi` within the support: `visit(j, r_ij, r²)`
-/// for every other entry j (fluid and, with `boundary`, boundary entries too).
-fn for_neighbours(
-    view: &View,
-    vi: usize,
-    support2: f64,
-    boundary: bool,
-    mut visit: impl FnMut(usize, [f64; 3], f64),
-) {
-    let grid = view.grid.expect("view built");
-    let ci = view.cell[vi];
-    let corner_i = grid.corner(ci);
-    let xi = [
-        corner_i[0] + view.ox[vi] as f64,
-        corner_i[1] + view.oy[vi] as f64,
-        corner_i[2] + view.oz[vi] as f64,
-    ];
-    let r = grid.radius as i32;
-    let sets: &[bool] = if boundary { &[false, true] } else { &[false] };
-    for dz in -r..=r {
-        for dy in -r..=r {
-            for &b in sets {
-                for j in view.row(ci, dy, dz, b) {
-                    if j == vi {
-                        continue;
-                    }
-                    let corner = grid.corner(view.cell[j]);
-                    let rij = [
-                        xi[0] - corner[0] - view.ox[j] as f64,
-                        xi[1] - corner[1] - view.oy[j] as f64,
-                        xi[2] - corner[2] - view.oz[j] as f64,
-                    ];
-                    let r2 = rij[0] * rij[0] + rij[1] * rij[1] + rij[2] * rij[2];
-                    if r2 >= support2 || r2 == 0.0 {
-                        continue;
-                    }
-                    visit(j, rij, r2);
+/// The kernel's constants for the neighbour walks, in the pair loop's f32: the gradient
+/// factor W'(r)/r = gc (1 − q/2)³ for q = r/h < 2.
+#[derive(Clone, Copy)]
+struct Walk {
+    inv_h: f32,
+    gc: f32,
+    support2: f32,
+    cell: f32,
+    radius: i32,
+}
+
+impl Walk {
+    fn new(view: &View, kernel: &Wendland) -> Self {
+        let grid = view.grid.expect("view built");
+        let h = kernel.h;
+        Self {
+            inv_h: (1.0 / h) as f32,
+            gc: (-5.0 * kernel.alpha / (h * h)) as f32,
+            support2: (kernel.support() * kernel.support()) as f32,
+            cell: grid.cell as f32,
+            radius: grid.radius as i32,
+        }
+    }
+
+    /// Calls `row(range, bx, by, bz)` for each stencil row of view entry `vi` (fluid
+    /// rows, and boundary rows with `boundary`): entry j of the range lies at
+    /// r_ij = (bx − ox_j + (cx_i − cx_j) cell, by − oy_j, bz − oz_j) from vi, the pair
+    /// loop's offsets within cells.
+    fn rows(
+        &self,
+        view: &View,
+        vi: usize,
+        boundary: bool,
+        mut row: impl FnMut(std::ops::Range<usize>, f32, f32, f32),
+    ) {
+        let ci = view.cell[vi];
+        let sets: &[bool] = if boundary { &[false, true] } else { &[false] };
+        for dz in -self.radius..=self.radius {
+            for dy in -self.radius..=self.radius {
+                let by = view.oy[vi] - dy as f32 * self.cell;
+                let bz = view.oz[vi] - dz as f32 * self.cell;
+                for &b in sets {
+                    row(view.row(ci, dy, dz, b), view.ox[vi], by, bz);
                 }
             }
         }
+    }
+
+    /// `visit(j, r_ij, F)` for every other entry j within the support of entry `vi`,
+    /// with F = W'(r)/r, so that ∇_iW_ij = r_ij F.
+    fn for_neighbours(
+        &self,
+        view: &View,
+        vi: usize,
+        boundary: bool,
+        mut visit: impl FnMut(usize, [f32; 3], f32),
+    ) {
+        let cx = view.cx[vi];
+        self.rows(view, vi, boundary, |range, bx, by, bz| {
+            for j in range {
+                let r = [
+                    (bx - view.ox[j]) + (cx - view.cx[j]) * self.cell,
+                    by - view.oy[j],
+                    bz - view.oz[j],
+                ];
+                let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+                if r2 >= self.support2 || r2 == 0.0 {
+                    continue;
+                }
+                visit(j, r, self.factor(r2));
+            }
+        });
+    }
+
+    #[inline]
+    fn factor(&self, r2: f32) -> f32 {
+        let t = 1.0 - 0.5 * r2.sqrt() * self.inv_h;
+        self.gc * t * t * t
+    }
+
+    /// ∇C_i = Σ_j V_j ∇_iW_ij and ∇·r_i = −Σ_j V_j r_ij·∇_iW_ij over all neighbours of
+    /// entry `vi`, fluid and boundary: branch-free over each row, so it runs in lanes
+    /// (the self-pair adds nothing, its r being zero).
+    fn concentration(&self, view: &View, vi: usize) -> ([f64; 3], f64) {
+        const LANES: usize = 8;
+        let cx = view.cx[vi];
+        // one partial sum per lane, so the compiler may run the lanes side by side
+        // (a single f32 sum has an order it must keep)
+        let mut acc = [[0.0f32; LANES]; 4];
+        let mut add = |lane: usize, rx: f32, ry: f32, rz: f32, vol: f32| {
+            let r2 = rx * rx + ry * ry + rz * rz;
+            let t = (1.0 - 0.5 * r2.sqrt() * self.inv_h).max(0.0);
+            let f = if r2 < self.support2 {
+                self.gc * t * t * t * vol
+            } else {
+                0.0
+            };
+            acc[0][lane] += rx * f;
+            acc[1][lane] += ry * f;
+            acc[2][lane] += rz * f;
+            acc[3][lane] -= r2 * f;
+        };
+        self.rows(view, vi, true, |range, bx, by, bz| {
+            let ox = &view.ox[range.clone()];
+            let oy = &view.oy[range.clone()];
+            let oz = &view.oz[range.clone()];
+            let cxs = &view.cx[range.clone()];
+            let vol = &view.vol[range];
+            let whole = ox.len() / LANES * LANES;
+            for base in (0..whole).step_by(LANES) {
+                for lane in 0..LANES {
+                    let j = base + lane;
+                    add(
+                        lane,
+                        (bx - ox[j]) + (cx - cxs[j]) * self.cell,
+                        by - oy[j],
+                        bz - oz[j],
+                        vol[j],
+                    );
+                }
+            }
+            for j in whole..ox.len() {
+                add(
+                    j - whole,
+                    (bx - ox[j]) + (cx - cxs[j]) * self.cell,
+                    by - oy[j],
+                    bz - oz[j],
+                    vol[j],
+                );
+            }
+        });
+        let sum = |a: &[f32; LANES]| a.iter().map(|&x| x as f64).sum::<f64>();
+        ([sum(&acc[0]), sum(&acc[1]), sum(&acc[2])], sum(&acc[3]))
     }
 }
 
@@ -135,7 +228,7 @@ pub fn shifts(
     out: &mut Vec<[f64; 3]>,
 ) {
     let h = kernel.h;
-    let support2 = kernel.support() * kernel.support();
+    let walk = Walk::new(view, kernel);
     let limit = s.max_fraction_of_h * h;
     let n = parts.len();
     // pass 1: concentration gradient and ∇·r of every real fluid particle
@@ -145,21 +238,7 @@ pub fn shifts(
             if parts.kind[i] != Kind::Fluid {
                 return ([0.0; 3], f64::INFINITY);
             }
-            let (mut grad, mut div) = ([0.0f64; 3], 0.0f64);
-            for_neighbours(
-                view,
-                view.view_of[i] as usize,
-                support2,
-                true,
-                |j, rij, r2| {
-                    let f = kernel.gradient_factor(r2.sqrt()) * view.vol[j] as f64;
-                    for a in 0..3 {
-                        grad[a] += rij[a] * f;
-                    }
-                    div -= r2 * f;
-                },
-            );
-            (grad, div)
+            walk.concentration(view, view.view_of[i] as usize)
         })
         .collect();
     // the real particle of a view entry (ghosts copy one)
@@ -177,15 +256,9 @@ pub fn shifts(
     let near: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
     (0..n).into_par_iter().for_each(|i| {
         if parts.kind[i] == Kind::Fluid && measures[i].1 < s.surface_threshold {
-            for_neighbours(
-                view,
-                view.view_of[i] as usize,
-                support2,
-                false,
-                |j, _, _| {
-                    near[master(j)].store(true, Ordering::Relaxed);
-                },
-            );
+            walk.for_neighbours(view, view.view_of[i] as usize, false, |j, _, _| {
+                near[master(j)].store(true, Ordering::Relaxed);
+            });
         }
     });
     // pass 2: the shift, limited to the surface's plane near it
@@ -203,19 +276,12 @@ pub fn shifts(
         if near[i].load(Ordering::Relaxed) {
             // the outward normal is −∇(∇·r), by the SPH gradient over the fluid
             let mut grad_div = [0.0f64; 3];
-            for_neighbours(
-                view,
-                view.view_of[i] as usize,
-                support2,
-                false,
-                |j, rij, r2| {
-                    let f =
-                        kernel.gradient_factor(r2.sqrt()) * view.vol[j] as f64 * (div_of(j) - div);
-                    for a in 0..3 {
-                        grad_div[a] += rij[a] * f;
-                    }
-                },
-            );
+            walk.for_neighbours(view, view.view_of[i] as usize, false, |j, rij, f| {
+                let f = f as f64 * view.vol[j] as f64 * (div_of(j) - div);
+                for a in 0..3 {
+                    grad_div[a] += rij[a] as f64 * f;
+                }
+            });
             let g = norm(grad_div);
             if g > 0.0 {
                 let along =
@@ -251,7 +317,7 @@ pub fn taylor_corrections(
     shifts: &[[f64; 3]],
     out: &mut Vec<(f64, [f64; 3])>,
 ) {
-    let support2 = kernel.support() * kernel.support();
+    let walk = Walk::new(view, kernel);
     out.clear();
     out.resize(parts.len(), (0.0, [0.0; 3]));
     out.par_iter_mut().enumerate().for_each(|(i, c)| {
@@ -266,10 +332,10 @@ pub fn taylor_corrections(
         );
         // δr·∇φ = Σ_j V_j (φ_j − φ_i) (δr·r_ij) W'/r
         let (mut drho, mut dv) = (0.0f64, [0.0f64; 3]);
-        for_neighbours(view, vi, support2, false, |j, rij, r2| {
-            let w = kernel.gradient_factor(r2.sqrt())
+        walk.for_neighbours(view, vi, false, |j, rij, f| {
+            let w = f as f64
                 * view.vol[j] as f64
-                * (dr[0] * rij[0] + dr[1] * rij[1] + dr[2] * rij[2]);
+                * (dr[0] * rij[0] as f64 + dr[1] * rij[1] as f64 + dr[2] * rij[2] as f64);
             drho += w * (view.rho[j] as f64 - rho_i);
             let v_j = [view.vx[j] as f64, view.vy[j] as f64, view.vz[j] as f64];
             for a in 0..3 {
@@ -344,7 +410,11 @@ mod tests {
         let moved = 4 * n * n + 4 * n + 4;
         let s = lattice_shifts(n, 1.3, &all, moved, [0.2, 0.0, 0.0])[moved];
         assert!(s[0] < 0.0, "shift {s:?} does not point back");
-        assert!(s[1].abs() < 1e-6 * s[0].abs() + 1e-9 && s[2].abs() < 1e-6 * s[0].abs() + 1e-9);
+        // (to the f32 sums' rounding, as in the pair loop)
+        assert!(
+            s[1].abs() < 1e-4 * s[0].abs() && s[2].abs() < 1e-4 * s[0].abs(),
+            "shift {s:?} leaves the x axis"
+        );
         // and by no more than the guard, 0.1 h
         assert!(norm(s) <= 0.1 * 1.3 + 1e-12);
     }
