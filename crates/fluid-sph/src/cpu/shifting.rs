@@ -356,6 +356,23 @@ mod tests {
     use crate::eos::Tait;
     use crate::ghosts::{Axis, DomainCondition, make_ghosts};
 
+    /// An n×n×n lattice of fluid particles of spacing 1 (x fastest), each with the
+    /// density and velocity `field` gives at its position.
+    fn lattice(n: usize, field: impl Fn([f64; 3]) -> (f64, [f64; 3])) -> Particles {
+        let mut parts = Particles::default();
+        for k in 0..n {
+            for j in 0..n {
+                for i in 0..n {
+                    let p = [i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5];
+                    let (rho, v) = field(p);
+                    let idx = parts.push(p, rho, 1000.0, Kind::Fluid);
+                    parts.vel[idx] = v;
+                }
+            }
+        }
+        parts
+    }
+
     /// An n×n×n lattice of spacing 1 moving at 1 m/s, periodic along the axes given,
     /// with smoothing length `h`; particle `moved` displaced by `offset`. Returns the
     /// shifts for dt = 0.01 with A = 2.
@@ -368,16 +385,7 @@ mod tests {
     ) -> Vec<[f64; 3]> {
         let kernel = Wendland::new(h);
         let eos = Tait::new(1000.0, 20.0, 7.0);
-        let mut parts = Particles::default();
-        for k in 0..n {
-            for j in 0..n {
-                for i in 0..n {
-                    let p = [i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5];
-                    let idx = parts.push(p, 1000.0, 1000.0, Kind::Fluid);
-                    parts.vel[idx] = [1.0, 0.0, 0.0];
-                }
-            }
-        }
+        let mut parts = lattice(n, |_| (1000.0, [1.0, 0.0, 0.0]));
         for a in 0..3 {
             parts.pos[moved][a] += offset[a];
         }
@@ -467,16 +475,7 @@ mod tests {
         // one that is not shifted is left alone
         let n = 12;
         let eos = Tait::new(1000.0, 20.0, 7.0);
-        let mut parts = Particles::default();
-        for k in 0..n {
-            for j in 0..n {
-                for i in 0..n {
-                    let p = [i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5];
-                    let idx = parts.push(p, 1000.0 + 0.5 * p[2], 1000.0, Kind::Fluid);
-                    parts.vel[idx] = [0.1 * p[2], 0.0, 0.02 * p[0]];
-                }
-            }
-        }
+        let parts = lattice(n, |p| (1000.0 + 0.5 * p[2], [0.1 * p[2], 0.0, 0.02 * p[0]]));
         let centre = (n / 2) * n * n + (n / 2) * n + n / 2;
         let dr = [0.03, -0.02, 0.05];
         let mut shifts = vec![[0.0; 3]; parts.len()];
