@@ -153,9 +153,11 @@ impl Walk {
         });
     }
 
+    /// F = W'(r)/r at r² (zero from the support's edge on, so it may be computed for
+    /// every entry of a row and masked).
     #[inline]
     fn factor(&self, r2: f32) -> f32 {
-        let t = 1.0 - 0.5 * r2.sqrt() * self.inv_h;
+        let t = (1.0 - 0.5 * r2.sqrt() * self.inv_h).max(0.0);
         self.gc * t * t * t
     }
 
@@ -170,9 +172,8 @@ impl Walk {
         let mut acc = [[0.0f32; LANES]; 4];
         let mut add = |lane: usize, rx: f32, ry: f32, rz: f32, vol: f32| {
             let r2 = rx * rx + ry * ry + rz * rz;
-            let t = (1.0 - 0.5 * r2.sqrt() * self.inv_h).max(0.0);
             let f = if r2 < self.support2 {
-                self.gc * t * t * t * vol
+                self.factor(r2) * vol
             } else {
                 0.0
             };
