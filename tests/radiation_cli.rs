@@ -81,6 +81,29 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
         energy_csv.starts_with("time,kinetic,potential,elastic,"),
         "{energy_csv}"
     );
+    // windows.csv holds the one-period windows whose mean coefficients.csv reports,
+    // inside the steady window the report gives
+    let windows = std::fs::read_to_string(out.join("heave-w2.5057/windows.csv")).unwrap();
+    let mut wl = windows.lines();
+    assert_eq!(
+        wl.next().unwrap(),
+        "mode_r,mode_s,omega,window_start,window_end,added_mass,damping"
+    );
+    let rows: Vec<Vec<f64>> = wl
+        .map(|l| l.split(',').skip(2).map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(
+        rows.len() as u64,
+        report["result"]["windows"].as_u64().unwrap()
+    );
+    let interval = &report["result"]["window"];
+    let (w0, w1) = (interval[0].as_f64().unwrap(), interval[1].as_f64().unwrap());
+    assert!(rows.iter().all(|r| r[1] >= w0 - 1e-9 && r[2] <= w1 + 1e-9));
+    let mean_b = rows.iter().map(|r| r[4]).sum::<f64>() / rows.len() as f64;
+    assert!(
+        (mean_b / b - 1.0).abs() < 1e-9,
+        "windows' mean B {mean_b}, B {b}"
+    );
     assert!(out.join("coefficients.1").exists());
     assert!(out.join("plots/B_heave_heave.png").exists());
     assert!(out.join("heave-w2.5057/forces.csv").exists());

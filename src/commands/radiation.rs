@@ -3,7 +3,7 @@
 //!
 //! Each (mode, ω) job runs in its own folder `<out>/<mode>-w<ω>/` with `forces.csv`
 //! (time, q, q̇ and the raw whole-body generalised forces), `waves.csv` when wave
-//! probes are asked for, checkpoints, and `result.json` once analysed; a sweep (and
+//! probes are asked for, checkpoints, and `result.json` and `windows.csv` once analysed; a sweep (and
 //! `run`) skips jobs whose `result.json` exists, refusing one that the case no longer
 //! lays out as it ran, and collects all of them into `coefficients.csv`, a WAMIT-style
 //! `coefficients.1` and plots.
@@ -525,6 +525,7 @@ fn analyse_job(
             .with_context(|| format!("{}: subtracting {}", job.folder(), job.rest_folder()))?;
     }
     let result = run.analyse(&history).map_err(anyhow::Error::from)?;
+    write_windows(&dir.join("windows.csv"), job, &run.window_values(&history))?;
     let waves = if probes.is_empty() {
         Vec::new()
     } else {
@@ -563,6 +564,46 @@ fn analyse_job(
         serde_json::to_string_pretty(&report)?,
     )?;
     Ok(report)
+}
+
+/// A row of `windows.csv`.
+#[derive(serde::Serialize)]
+struct WindowRow<'a> {
+    mode_r: &'a str,
+    mode_s: &'a str,
+    omega: f64,
+    window_start: f64,
+    window_end: f64,
+    added_mass: f64,
+    damping: f64,
+}
+
+/// `windows.csv`: every one-period window's A and B for each force mode (the values
+/// whose mean and spread `coefficients.csv` gives), one row per window.
+fn write_windows(
+    path: &Path,
+    job: &Job,
+    windows: &[(String, Vec<coupling::fourier::WindowValue>)],
+) -> Result<()> {
+    let context = || format!("writing {}", path.display());
+    let mut w = csv::Writer::from_path(path).with_context(context)?;
+    let half = 0.5 * job.period();
+    for (mode_s, values) in windows {
+        for v in values {
+            w.serialize(WindowRow {
+                mode_r: &job.mode,
+                mode_s,
+                omega: job.omega,
+                window_start: v.centre - half,
+                window_end: v.centre + half,
+                added_mass: v.added_mass,
+                damping: v.damping,
+            })
+            .with_context(context)?;
+        }
+    }
+    w.flush().with_context(context)?;
+    Ok(())
 }
 
 /// The report in a finished job's `result.json`.

@@ -129,6 +129,59 @@ pub struct Estimate {
     pub interval: (f64, f64),
 }
 
+/// A and B of one of the one-period windows that [`estimate`] averages.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindowValue {
+    /// The window's centre (s); it spans one period about it.
+    pub centre: f64,
+    /// Added mass A from this window.
+    pub added_mass: f64,
+    /// Damping B from this window.
+    pub damping: f64,
+}
+
+/// The window grid over [t0, t1] clipped to the samples: (first window's start, step,
+/// number of windows) for one-period windows stepped by a quarter period; `None` if
+/// the clipped interval is shorter than a period.
+fn window_grid(t: &[f64], period: f64, t0: f64, t1: f64) -> Option<(f64, f64, usize)> {
+    let (t0, t1) = (t0.max(*t.first()?), t1.min(*t.last()?));
+    if t1 - t0 < period * (1.0 - 1e-9) {
+        return None;
+    }
+    let step = 0.25 * period;
+    let n = ((t1 - t0 - period) / step + 1e-9).floor() as usize + 1;
+    Some((t0, step, n))
+}
+
+/// The one-period windows over [t0, t1] (clipped to the samples), stepped by a quarter
+/// period from t0, with their A and B ([`window_coefficients`]); windows whose fit
+/// fails are left out. Empty if [t0, t1] holds less than one period of samples.
+pub fn window_values(
+    t: &[f64],
+    f: &[f64],
+    omega: f64,
+    amplitude: f64,
+    t0: f64,
+    t1: f64,
+) -> Vec<WindowValue> {
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let Some((start, step, n)) = window_grid(t, period, t0, t1) else {
+        return Vec::new();
+    };
+    (0..n)
+        .map(|k| start + 0.5 * period + k as f64 * step)
+        .map(|centre| {
+            let (added_mass, damping) = window_coefficients(t, f, omega, amplitude, centre);
+            WindowValue {
+                centre,
+                added_mass,
+                damping,
+            }
+        })
+        .filter(|w| w.added_mass.is_finite() && w.damping.is_finite())
+        .collect()
+}
+
 /// Analyses [t0, t1]; `None` if it holds less than one period of samples.
 pub fn estimate(
     t: &[f64],
@@ -139,22 +192,13 @@ pub fn estimate(
     t1: f64,
 ) -> Option<Estimate> {
     let period = 2.0 * std::f64::consts::PI / omega;
-    let t1 = t1.min(*t.last()?);
-    let t0 = t0.max(*t.first()?);
-    if t1 - t0 < period * (1.0 - 1e-9) {
-        return None;
-    }
-    let step = 0.25 * period;
-    let n = ((t1 - t0 - period) / step + 1e-9).floor() as usize + 1;
-    let vals: Vec<(f64, f64)> = (0..n)
-        .map(|k| window_coefficients(t, f, omega, amplitude, t0 + 0.5 * period + k as f64 * step))
-        .filter(|(a, b)| a.is_finite() && b.is_finite())
-        .collect();
+    let (start, step, n) = window_grid(t, period, t0, t1)?;
+    let vals = window_values(t, f, omega, amplitude, t0, t1);
     if vals.is_empty() {
         return None;
     }
-    let mean = |g: fn(&(f64, f64)) -> f64| vals.iter().map(g).sum::<f64>() / vals.len() as f64;
-    let range = |g: fn(&(f64, f64)) -> f64| {
+    let mean = |g: fn(&WindowValue) -> f64| vals.iter().map(g).sum::<f64>() / vals.len() as f64;
+    let range = |g: fn(&WindowValue) -> f64| {
         let (lo, hi) = vals
             .iter()
             .map(g)
@@ -162,12 +206,12 @@ pub fn estimate(
         hi - lo
     };
     Some(Estimate {
-        added_mass: mean(|v| v.0),
-        damping: mean(|v| v.1),
-        added_mass_spread: range(|v| v.0),
-        damping_spread: range(|v| v.1),
+        added_mass: mean(|v| v.added_mass),
+        damping: mean(|v| v.damping),
+        added_mass_spread: range(|v| v.added_mass),
+        damping_spread: range(|v| v.damping),
         windows: vals.len(),
-        interval: (t0, t0 + period + (n - 1) as f64 * step),
+        interval: (start, start + period + (n - 1) as f64 * step),
     })
 }
 

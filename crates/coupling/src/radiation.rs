@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use crate::CouplingError;
 use crate::dispersion::group_velocity;
 use crate::forcing::ForcedMotion;
-use crate::fourier::{Estimate, estimate};
+use crate::fourier::{Estimate, WindowValue, estimate, window_values};
 use crate::geometry::{BoxHull, TankDesign, TankLayout};
 use crate::table::Coefficient;
 use fluid_sph::{SchemeSpec, Setup};
@@ -561,6 +561,21 @@ impl RadiationRun {
                     .zip(&history.q)
                     .map(|(fi, q)| fi - f0 + c * q)
                     .collect()
+            })
+            .collect()
+    }
+
+    /// The one-period windows of the steady window for every force mode, as
+    /// (force mode, windows): the values whose mean and spread [`Self::analyse`]
+    /// reports, for judging whether they have settled (a drift, a beat with a tank mode).
+    pub fn window_values(&self, history: &ForceHistory) -> Vec<(String, Vec<WindowValue>)> {
+        let (t0, t1) = self.steady;
+        self.force_modes
+            .iter()
+            .zip(self.dynamic_forces(history))
+            .map(|(name, f)| {
+                let w = window_values(&history.t, &f, self.job.omega, self.job.amplitude, t0, t1);
+                (name.clone(), w)
             })
             .collect()
     }

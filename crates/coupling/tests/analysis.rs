@@ -1,7 +1,7 @@
 //! The coefficient extraction against synthetic force histories, and the table formats.
 #![allow(clippy::needless_range_loop)]
 
-use coupling::fourier::{estimate, harmonic_amplitude, whole_periods};
+use coupling::fourier::{estimate, harmonic_amplitude, whole_periods, window_values};
 use coupling::radiation::subtract_rest;
 use coupling::table::{read_csv, write_csv};
 use coupling::wamit;
@@ -311,4 +311,60 @@ fn the_power_window_is_cut_to_whole_periods() {
     let (_, b) = whole_periods(0.0, 3.0 * 0.1, 0.1).unwrap();
     assert!((b - 0.3).abs() < 1e-12, "{b}");
     assert!(whole_periods(1.0, 1.9, 1.0).is_none());
+}
+
+/// The windows that `estimate` averages, one by one: a damping that changes half-way
+/// through shows in the windows wholly before and after the change (with the added mass), the windows are a
+/// quarter period apart inside the interval, and their mean is the estimate.
+#[test]
+fn the_window_values_follow_a_damping_that_changes() {
+    let (a, b1, b2) = (1.6e3, 4.0e2, 9.0e2);
+    let (omega, qa) = (2.5057, 0.1);
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let t = uneven_times(period, 12.0, 400.0, 7);
+    let change = 6.1 * period;
+    let f: Vec<f64> = t
+        .iter()
+        .map(|&ti| {
+            let b = if ti < change { b1 } else { b2 };
+            a * omega * omega * qa * (omega * ti).sin() - b * omega * qa * (omega * ti).cos()
+        })
+        .collect();
+    let (t0, t1) = (1.0 * period, 11.0 * period);
+    let w = window_values(&t, &f, omega, qa, t0, t1);
+    assert_eq!(w.len(), 37);
+    for (k, v) in w.iter().enumerate() {
+        assert!((v.centre - (t0 + 0.5 * period + 0.25 * period * k as f64)).abs() < 1e-12);
+        let (lo, hi) = (v.centre - 0.5 * period, v.centre + 0.5 * period);
+        if hi <= change || lo >= change {
+            assert!(
+                (v.added_mass - a).abs() < 1e-6 * a,
+                "window {k}: A = {}",
+                v.added_mass
+            );
+        }
+        if hi <= change {
+            assert!(
+                (v.damping - b1).abs() < 1e-6 * b1,
+                "window {k}: B = {}",
+                v.damping
+            );
+        } else if lo >= change {
+            assert!(
+                (v.damping - b2).abs() < 1e-6 * b2,
+                "window {k}: B = {}",
+                v.damping
+            );
+        }
+    }
+    let e = estimate(&t, &f, omega, qa, t0, t1).unwrap();
+    let mean = w.iter().map(|v| v.damping).sum::<f64>() / w.len() as f64;
+    assert!((e.damping - mean).abs() < 1e-9 * mean);
+    assert_eq!(e.windows, w.len());
+    assert!((e.interval.0 - t0).abs() < 1e-12 && (e.interval.1 - t1).abs() < 1e-9);
+    let (lo, hi) = w.iter().fold((f64::MAX, f64::MIN), |(l, h), v| {
+        (l.min(v.damping), h.max(v.damping))
+    });
+    assert!((e.damping_spread - (hi - lo)).abs() < 1e-9 * hi);
+    assert!(e.damping_spread >= (b2 - b1) * (1.0 - 1e-6));
 }
