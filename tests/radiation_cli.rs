@@ -444,6 +444,25 @@ fn finished_jobs_are_not_run_again(
     assert_eq!(table(), analysed);
 }
 
+/// The rectangle's case with α = 0 and particle shifting passes `check` with its three
+/// frequencies, and `check` says that the GPU whole step would not run its shifting.
+#[test]
+fn check_accepts_the_shifting_rectangle_case() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let s = ok(&common::bin()
+        .arg("check")
+        .arg(root.join("cases/heave-rectangle-shifting.toml"))
+        .output()
+        .unwrap());
+    for job in ["heave-w1.8793", "heave-w2.5057", "heave-w3.1321"] {
+        assert!(s.contains(job), "{s}");
+    }
+    assert!(
+        s.contains("because of particle shifting") && s.contains("consistent"),
+        "{s}"
+    );
+}
+
 /// The circular section's case passes `check`, which lays out its rings and counts them.
 #[test]
 fn check_accepts_the_circular_section_cases() {

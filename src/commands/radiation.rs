@@ -1268,6 +1268,12 @@ pub(crate) fn three_d_particle_steps_per_second(h_coefficient: f64) -> f64 {
 /// with DBC at 1.3 dx about 3e5.
 pub(crate) const SLAB_PARTICLE_STEPS_PER_SECOND: f64 = 2.5e5;
 
+/// The cost of particle shifting (`fluid.shifting`) as a factor on a run's time: the
+/// first 1.5 s of the default case took 1.83 times as long with it as without (two
+/// single-thread runs side by side; README, "The rectangle with mDBC at h = 2 dx").
+/// Its Taylor correction adds a further neighbour pass, not measured apart.
+pub(crate) const SHIFTING_COST: f64 = 1.83;
+
 impl RunEstimate {
     pub(crate) fn new(
         scheme: &fluid_sph::SchemeSpec,
@@ -1293,6 +1299,11 @@ impl RunEstimate {
                     SLAB_PARTICLE_STEPS_PER_SECOND
                 } else {
                     three_d_particle_steps_per_second(scheme.h_coefficient)
+                }
+                * if scheme.shifting.is_some() {
+                    SHIFTING_COST
+                } else {
+                    1.0
                 },
         }
     }
@@ -1515,6 +1526,24 @@ mod tests {
         assert_eq!(
             three_d_particle_steps_per_second(REFERENCE_H_COEFFICIENT),
             PARTICLE_STEPS_PER_SECOND
+        );
+    }
+
+    /// A run with particle shifting is estimated to take its measured 1.83 times as
+    /// long as the same run without; its other figures do not change.
+    #[test]
+    fn shifting_lengthens_the_run_time_estimate() {
+        let mut scheme = fluid_sph::SchemeSpec {
+            h_coefficient: 2.0,
+            ..fluid_sph::SchemeSpec::with_dx(0.25)
+        };
+        let plain = RunEstimate::new(&scheme, 5.0, 3_000, 20.0, true);
+        scheme.shifting = Some(2.0);
+        let shifted = RunEstimate::new(&scheme, 5.0, 3_000, 20.0, true);
+        assert!((shifted.seconds / plain.seconds - SHIFTING_COST).abs() < 1e-12);
+        assert_eq!(
+            (shifted.dt, shifted.steps, shifted.memory),
+            (plain.dt, plain.steps, plain.memory)
         );
     }
 
