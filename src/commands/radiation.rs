@@ -524,8 +524,8 @@ fn analyse_job(
         history = coupling::radiation::subtract_rest(&history, rest)
             .with_context(|| format!("{}: subtracting {}", job.folder(), job.rest_folder()))?;
     }
-    let result = run.analyse(&history).map_err(anyhow::Error::from)?;
-    write_windows(&dir.join("windows.csv"), job, &run.window_values(&history))?;
+    let (result, windows) = run.analyse(&history).map_err(anyhow::Error::from)?;
+    write_windows(&dir.join("windows.csv"), job, &windows)?;
     let waves = if probes.is_empty() {
         Vec::new()
     } else {
@@ -583,13 +583,13 @@ struct WindowRow<'a> {
 fn write_windows(
     path: &Path,
     job: &Job,
-    windows: &[(String, Vec<coupling::fourier::WindowValue>)],
+    windows: &[(String, coupling::fourier::Windows)],
 ) -> Result<()> {
     let context = || format!("writing {}", path.display());
     let mut w = csv::Writer::from_path(path).with_context(context)?;
     let half = 0.5 * job.period();
-    for (mode_s, values) in windows {
-        for v in values {
+    for (mode_s, modes_windows) in windows {
+        for v in &modes_windows.values {
             w.serialize(WindowRow {
                 mode_r: &job.mode,
                 mode_s,

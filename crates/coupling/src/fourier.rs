@@ -140,22 +140,46 @@ pub struct WindowValue {
     pub damping: f64,
 }
 
-/// The window grid over [t0, t1] clipped to the samples: (first window's start, step,
-/// number of windows) for one-period windows stepped by a quarter period; `None` if
-/// the clipped interval is shorter than a period.
-fn window_grid(t: &[f64], period: f64, t0: f64, t1: f64) -> Option<(f64, f64, usize)> {
-    let (t0, t1) = (t0.max(*t.first()?), t1.min(*t.last()?));
-    if t1 - t0 < period * (1.0 - 1e-9) {
-        return None;
+/// The one-period windows over an interval, stepped by a quarter period, with the
+/// span they cover: what [`Windows::estimate`] averages.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Windows {
+    /// Every window whose fit succeeded, in time order.
+    pub values: Vec<WindowValue>,
+    /// From the first window's start to the last window's end (s).
+    pub interval: (f64, f64),
+}
+
+impl Windows {
+    /// The mean of the window values and their spread (max − min); `None` if no
+    /// window's fit succeeded.
+    pub fn estimate(&self) -> Option<Estimate> {
+        let vals = &self.values;
+        if vals.is_empty() {
+            return None;
+        }
+        let mean = |g: fn(&WindowValue) -> f64| vals.iter().map(g).sum::<f64>() / vals.len() as f64;
+        let range = |g: fn(&WindowValue) -> f64| {
+            let (lo, hi) = vals
+                .iter()
+                .map(g)
+                .fold((f64::MAX, f64::MIN), |(l, h), v| (l.min(v), h.max(v)));
+            hi - lo
+        };
+        Some(Estimate {
+            added_mass: mean(|v| v.added_mass),
+            damping: mean(|v| v.damping),
+            added_mass_spread: range(|v| v.added_mass),
+            damping_spread: range(|v| v.damping),
+            windows: vals.len(),
+            interval: self.interval,
+        })
     }
-    let step = 0.25 * period;
-    let n = ((t1 - t0 - period) / step + 1e-9).floor() as usize + 1;
-    Some((t0, step, n))
 }
 
 /// The one-period windows over [t0, t1] (clipped to the samples), stepped by a quarter
 /// period from t0, with their A and B ([`window_coefficients`]); windows whose fit
-/// fails are left out. Empty if [t0, t1] holds less than one period of samples.
+/// fails are left out. `None` if [t0, t1] holds less than one period of samples.
 pub fn window_values(
     t: &[f64],
     f: &[f64],
@@ -163,13 +187,16 @@ pub fn window_values(
     amplitude: f64,
     t0: f64,
     t1: f64,
-) -> Vec<WindowValue> {
+) -> Option<Windows> {
     let period = 2.0 * std::f64::consts::PI / omega;
-    let Some((start, step, n)) = window_grid(t, period, t0, t1) else {
-        return Vec::new();
-    };
-    (0..n)
-        .map(|k| start + 0.5 * period + k as f64 * step)
+    let (t0, t1) = (t0.max(*t.first()?), t1.min(*t.last()?));
+    if t1 - t0 < period * (1.0 - 1e-9) {
+        return None;
+    }
+    let step = 0.25 * period;
+    let n = ((t1 - t0 - period) / step + 1e-9).floor() as usize + 1;
+    let values = (0..n)
+        .map(|k| t0 + 0.5 * period + k as f64 * step)
         .map(|centre| {
             let (added_mass, damping) = window_coefficients(t, f, omega, amplitude, centre);
             WindowValue {
@@ -179,10 +206,15 @@ pub fn window_values(
             }
         })
         .filter(|w| w.added_mass.is_finite() && w.damping.is_finite())
-        .collect()
+        .collect();
+    Some(Windows {
+        values,
+        interval: (t0, t0 + period + (n - 1) as f64 * step),
+    })
 }
 
-/// Analyses [t0, t1]; `None` if it holds less than one period of samples.
+/// Analyses [t0, t1]: the windows' mean and spread ([`window_values`],
+/// [`Windows::estimate`]); `None` if it holds less than one period of samples.
 pub fn estimate(
     t: &[f64],
     f: &[f64],
@@ -191,28 +223,7 @@ pub fn estimate(
     t0: f64,
     t1: f64,
 ) -> Option<Estimate> {
-    let period = 2.0 * std::f64::consts::PI / omega;
-    let (start, step, n) = window_grid(t, period, t0, t1)?;
-    let vals = window_values(t, f, omega, amplitude, t0, t1);
-    if vals.is_empty() {
-        return None;
-    }
-    let mean = |g: fn(&WindowValue) -> f64| vals.iter().map(g).sum::<f64>() / vals.len() as f64;
-    let range = |g: fn(&WindowValue) -> f64| {
-        let (lo, hi) = vals
-            .iter()
-            .map(g)
-            .fold((f64::MAX, f64::MIN), |(l, h), v| (l.min(v), h.max(v)));
-        hi - lo
-    };
-    Some(Estimate {
-        added_mass: mean(|v| v.added_mass),
-        damping: mean(|v| v.damping),
-        added_mass_spread: range(|v| v.added_mass),
-        damping_spread: range(|v| v.damping),
-        windows: vals.len(),
-        interval: (start, start + period + (n - 1) as f64 * step),
-    })
+    window_values(t, f, omega, amplitude, t0, t1)?.estimate()
 }
 
 /// The longest stretch of whole periods from `t0` within [t0, t1], as (t0, end), or

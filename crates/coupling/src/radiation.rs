@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use crate::CouplingError;
 use crate::dispersion::group_velocity;
 use crate::forcing::ForcedMotion;
-use crate::fourier::{Estimate, WindowValue, estimate, window_values};
+use crate::fourier::{Estimate, Windows, window_values};
 use crate::geometry::{BoxHull, TankDesign, TankLayout};
 use crate::table::Coefficient;
 use fluid_sph::{SchemeSpec, Setup};
@@ -565,29 +565,21 @@ impl RadiationRun {
             .collect()
     }
 
-    /// The one-period windows of the steady window for every force mode, as
-    /// (force mode, windows): the values whose mean and spread [`Self::analyse`]
-    /// reports, for judging whether they have settled (a drift, a beat with a tank mode).
-    pub fn window_values(&self, history: &ForceHistory) -> Vec<(String, Vec<WindowValue>)> {
-        let (t0, t1) = self.steady;
-        self.force_modes
-            .iter()
-            .zip(self.dynamic_forces(history))
-            .map(|(name, f)| {
-                let w = window_values(&history.t, &f, self.job.omega, self.job.amplitude, t0, t1);
-                (name.clone(), w)
-            })
-            .collect()
-    }
-
-    /// Fourier analysis over the steady window.
-    pub fn analyse(&self, history: &ForceHistory) -> Result<JobResult, CouplingError> {
+    /// Fourier analysis over the steady window: the coefficients, and for every force
+    /// mode the one-period windows whose mean and spread they are (for judging whether
+    /// the windows have settled: a drift, a beat with a tank mode).
+    pub fn analyse(
+        &self,
+        history: &ForceHistory,
+    ) -> Result<(JobResult, Vec<(String, Windows)>), CouplingError> {
         let dynamic = self.dynamic_forces(history);
         let (t0, t1) = self.steady;
         let mut rows = Vec::new();
+        let mut windows = Vec::new();
         let mut meta: Option<Estimate> = None;
         for (name, f) in self.force_modes.iter().zip(&dynamic) {
-            let e = estimate(&history.t, f, self.job.omega, self.job.amplitude, t0, t1).ok_or_else(|| {
+            let w = window_values(&history.t, f, self.job.omega, self.job.amplitude, t0, t1);
+            let e = w.as_ref().and_then(Windows::estimate).ok_or_else(|| {
                 CouplingError::Analysis(format!(
                     "{} at ω = {}: the steady window [{t0:.2}, {t1:.2}] s holds less than one period ({:.2} s) of force history (run longer, or enlarge the tank so reflections return later)",
                     self.job.mode,
@@ -604,10 +596,11 @@ impl RadiationRun {
                 added_mass_spread: e.added_mass_spread,
                 damping_spread: e.damping_spread,
             });
+            windows.extend(w.map(|w| (name.clone(), w)));
             meta = Some(e);
         }
         let e = meta.expect("at least one mode");
-        Ok(JobResult {
+        let result = JobResult {
             job: self.job.clone(),
             coefficients: rows,
             window: e.interval,
@@ -615,6 +608,7 @@ impl RadiationRun {
             depth: self.layout.depth,
             draft: self.layout.draft,
             wavelength: self.layout.wavelength,
-        })
+        };
+        Ok((result, windows))
     }
 }

@@ -331,7 +331,8 @@ fn the_window_values_follow_a_damping_that_changes() {
         })
         .collect();
     let (t0, t1) = (1.0 * period, 11.0 * period);
-    let w = window_values(&t, &f, omega, qa, t0, t1);
+    let windows = window_values(&t, &f, omega, qa, t0, t1).unwrap();
+    let w = &windows.values;
     assert_eq!(w.len(), 37);
     for (k, v) in w.iter().enumerate() {
         assert!((v.centre - (t0 + 0.5 * period + 0.25 * period * k as f64)).abs() < 1e-12);
