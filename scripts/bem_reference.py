@@ -90,6 +90,11 @@ def main():
           f"{'vertical displacement' if a.neutral_axis is None else 'plane sections rotating'}"
           f"); row (r, s): force in mode s per unit acceleration/velocity of mode r.")
     print("# written by scripts/bem_reference.py")
+    # the hull and water these values belong to, which `check` and `sweep` compare with
+    # the case that names this file
+    print(f'# reference for: {{ hull.section = "box", hull.length = {length}, '
+          f"hull.breadth = {a.breadth}, hull.draft = {a.draft}, hull.bilge_radius = 0.0, "
+          f"water.density = {rho}, water.gravity = {g} }}")
     print("mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread")
     for omega in a.omega:
         A, B = {}, {}

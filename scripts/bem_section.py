@@ -136,6 +136,13 @@ def main():
           f"g = {a.g}: Capytaine {cpt.__version__}, a {a.length} m strip of {mesh.nb_faces} "
           f"panels of about {a.panel} m" + ("." if submerged else " with an irregular-frequency lid."))
     print("# written by scripts/bem_section.py")
+    # the hull and water these values belong to, which `check` and `sweep` compare with
+    # the case that names this file
+    record = [f'hull.section = "{a.shape}"', f"hull.breadth = {a.breadth}", f"hull.draft = {draft}"]
+    if a.shape == "box":
+        record.append(f"hull.bilge_radius = {r_bilge}")
+    record += [f"water.density = {a.rho}", f"water.gravity = {a.g}"]
+    print(f"# reference for: {{ {', '.join(record)} }}")
     print("mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread")
     for w in a.omega:
         pb = cpt.RadiationProblem(body=body, radiating_dof="Heave", omega=w,

@@ -482,6 +482,100 @@ fn check_accepts_the_shifting_rectangle_cases() {
     }
 }
 
+/// A `[reference]` CSV whose record line names another hull or water than the case's is
+/// refused by `check` and by `sweep` before any job runs, naming the key; a record line
+/// that is not an inline table is refused naming its line.
+#[test]
+fn a_reference_for_another_hull_is_refused_before_the_sweep() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dir = common::temp_dir("rad", "reference-hull");
+    let refs = root.join("cases").join("reference");
+    // the edit must apply, so a changed case file cannot leave a row testing nothing
+    let edit = |text: &str, from: &str, to: &str| {
+        assert!(text.contains(from), "no `{from}` in\n{text}");
+        text.replacen(from, to, 1)
+    };
+    let absolute = |text: &str| {
+        edit(
+            text,
+            "csv = \"reference/",
+            &format!("csv = \"{}/", refs.display()),
+        )
+    };
+    let bilge = std::fs::read_to_string(root.join("cases/heave-rectangle-bilge.toml")).unwrap();
+    let sharp = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
+    let broken_csv = dir.join("broken.csv");
+    let table = std::fs::read_to_string(refs.join("heave-rectangle-bt2.csv")).unwrap();
+    let broken = edit(
+        &table,
+        "# reference for: {",
+        "# reference for: hull.breadth = 2.0 {",
+    );
+    std::fs::write(&broken_csv, broken).unwrap();
+    for (name, text, key) in [
+        (
+            "smaller-bilge",
+            edit(
+                &absolute(&bilge),
+                "bilge_radius = 0.5",
+                "bilge_radius = 0.25",
+            ),
+            "hull.bilge_radius = 0.5",
+        ),
+        (
+            "rounded-on-sharp-reference",
+            edit(
+                &absolute(&sharp),
+                "draft = 1.0\n",
+                "draft = 1.0\nbilge_radius = 0.5\n",
+            ),
+            "hull.bilge_radius = 0.0",
+        ),
+        (
+            "sea-water",
+            edit(&absolute(&sharp), "density = 1000.0", "density = 1025.0"),
+            "water.density = 1000.0",
+        ),
+        (
+            "broken-record",
+            edit(
+                &sharp,
+                "csv = \"reference/heave-rectangle-bt2.csv\"",
+                &format!("csv = \"{}\"", broken_csv.display()),
+            ),
+            "inline TOML table",
+        ),
+    ] {
+        let case = dir.join(format!("{name}.toml"));
+        std::fs::write(&case, &text).unwrap();
+        let e = common::refused(common::bin().arg("check").arg(&case), name);
+        assert!(
+            e.contains(key) && e.contains("reference.csv"),
+            "{name}: {e}"
+        );
+        let out = dir.join(name);
+        let e = common::refused(
+            common::bin()
+                .args(["sweep", "--quiet"])
+                .arg(&case)
+                .arg("--out")
+                .arg(&out),
+            name,
+        );
+        assert!(e.contains(key), "{name}: {e}");
+        let written = std::fs::read_dir(&out).map(|d| d.count()).unwrap_or(0);
+        assert_eq!(written, 0, "{name}: the sweep wrote into {}", out.display());
+    }
+    // the case's own table passes, and check says what it compared
+    let own = dir.join("own.toml");
+    std::fs::write(&own, absolute(&bilge)).unwrap();
+    let s = ok(&common::bin().arg("check").arg(&own).output().unwrap());
+    assert!(
+        s.contains("3 rows, computed for this case's hull.bilge_radius"),
+        "{s}"
+    );
+}
+
 /// The circular section's case passes `check`, which lays out its rings and counts them.
 #[test]
 fn check_accepts_the_circular_section_cases() {
@@ -599,8 +693,9 @@ fn check_prints_the_jobs_and_refuses_inconsistent_cases() {
 
 #[test]
 fn every_shipped_reference_table_reads() {
-    // a case's [reference] table is only read when its sweep ends, so a table that
-    // does not parse (a tool's log line at its top, say) would spoil a finished sweep
+    // a table that does not parse (a tool's log line at its top, say) would stop its
+    // case's check and sweep; and each names the hull it belongs to, so `check`
+    // compares it with the case's
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases");
     let mut tables = 0;
     for entry in std::fs::read_dir(&root).unwrap() {
@@ -619,6 +714,12 @@ fn every_shipped_reference_table_reads() {
         let rows = coupling::table::read_csv(&root.join(csv))
             .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert!(!rows.is_empty(), "{}: {csv} has no rows", path.display());
+        let text = std::fs::read_to_string(root.join(csv)).unwrap();
+        assert!(
+            text.lines().any(|l| l.starts_with("# reference for: {")),
+            "{}: {csv} names no hull",
+            path.display()
+        );
         for r in &rows {
             assert!(
                 r.omega > 0.0 && r.added_mass.is_finite() && r.damping.is_finite(),

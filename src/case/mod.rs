@@ -5,6 +5,7 @@
 mod fluid_case;
 mod hull;
 mod modes_spec;
+mod reference;
 
 use std::path::{Path, PathBuf};
 
@@ -14,17 +15,7 @@ use serde::Deserialize;
 pub use fluid_case::{BlockSpec, FluidTables, ParticleFileSpec, RunSpec, TankSpec};
 pub use hull::{HullSpec, WaterSpec};
 pub use modes_spec::{ModesSpec, ShapeSource};
-
-/// `[reference]`: reference coefficients (potential flow, ...) for the plots, from a CSV
-/// of the `coefficients.csv` columns or a WAMIT `.1` file in this tool's mode order.
-#[derive(Debug, Clone, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub struct ReferenceSpec {
-    /// CSV path, relative to the case file.
-    pub csv: Option<PathBuf>,
-    /// WAMIT `.1` path, relative to the case file.
-    pub wamit: Option<PathBuf>,
-}
+pub use reference::{LoadedReference, RECORD_PREFIX, ReferenceSpec};
 
 /// A whole case file.
 #[derive(Debug, Clone, Deserialize, Default)]

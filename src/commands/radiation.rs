@@ -975,6 +975,9 @@ pub fn sweep(
     quiet: bool,
 ) -> Result<(Vec<Coefficient>, Vec<JobReport>)> {
     let rc = RadiationCase::from_case(case)?;
+    let wm = wamit_modes_of(&rc);
+    // read (and check against the hull) before any job runs, not after the last one
+    let reference = load_reference(case, &wm, rc.density)?;
     std::fs::create_dir_all(out)?;
     let all = rc.jobs();
     let (finished, pending): (Vec<&Job>, Vec<&Job>) = all
@@ -1084,17 +1087,8 @@ pub fn sweep(
     }
     coupling::table::write_csv(&out.join("coefficients.csv"), &rows)
         .map_err(anyhow::Error::from)?;
-    let pitch_slope = rc
-        .modes
-        .iter()
-        .find(|m| m.name == "pitch")
-        .map(|m| m.slope(0.5 * m.length))
-        .unwrap_or(1.0);
-    let names: Vec<String> = rc.modes.iter().map(|m| m.name.clone()).collect();
-    let wm = coupling::wamit::wamit_modes(&names, pitch_slope);
     coupling::wamit::write(&out.join("coefficients.1"), &rows, &wm, rc.density)
         .map_err(anyhow::Error::from)?;
-    let reference = load_reference(case, &wm, rc.density)?;
     plot_coefficients(out, &rows, &reference)?;
     if !quiet {
         println!(
@@ -1181,21 +1175,28 @@ fn run_parallel(
     Ok(())
 }
 
+/// The WAMIT mode numbers and scales of the case's modes (pitch in radians at
+/// midships), for the `.1` export and a WAMIT reference.
+fn wamit_modes_of(rc: &RadiationCase) -> Vec<coupling::wamit::WamitMode> {
+    let pitch_slope = rc
+        .modes
+        .iter()
+        .find(|m| m.name == "pitch")
+        .map(|m| m.slope(0.5 * m.length))
+        .unwrap_or(1.0);
+    let names: Vec<String> = rc.modes.iter().map(|m| m.name.clone()).collect();
+    coupling::wamit::wamit_modes(&names, pitch_slope)
+}
+
+/// The case's `[reference]` rows (none without one), checked against its hull.
 fn load_reference(
     case: &Case,
     wm: &[coupling::wamit::WamitMode],
     density: f64,
 ) -> Result<Vec<Coefficient>> {
-    let Some(r) = &case.reference else {
-        return Ok(Vec::new());
-    };
-    let base = case.base_dir();
-    match (&r.csv, &r.wamit) {
-        (Some(p), None) => coupling::table::read_csv(&base.join(p)).map_err(anyhow::Error::from),
-        (None, Some(p)) => {
-            coupling::wamit::read(&base.join(p), wm, density).map_err(anyhow::Error::from)
-        }
-        _ => bail!("[reference] needs exactly one of csv = \"...\" or wamit = \"...\""),
+    match &case.reference {
+        Some(r) => Ok(r.load(case, wm, density)?.rows),
+        None => Ok(Vec::new()),
     }
 }
 
@@ -1346,6 +1347,23 @@ const ROUGHNESS_WARNING: f64 = 1e-3;
 
 /// `check`'s line on how rough the hull's particle surface is for this h/dx
 /// ([`fluid_sph::roughness`]), with a warning where it inflates the force damping.
+/// A line for `check`: the reference table's size and what of it matches the case.
+fn describe_reference(r: &crate::case::LoadedReference) -> String {
+    let what = if r.checked_keys.is_empty() {
+        format!(
+            "it names no hull (no `{}` line), so nothing of it was compared with the case",
+            crate::case::RECORD_PREFIX
+        )
+    } else {
+        format!("computed for this case's {}", r.checked_keys.join(", "))
+    };
+    format!(
+        "reference {}: {} rows, {what}",
+        r.path.display(),
+        r.rows.len()
+    )
+}
+
 fn describe_wall_roughness(h_coefficient: f64, layers: usize) -> String {
     let r = fluid_sph::roughness::lattice_wall_roughness(h_coefficient, layers);
     let mut line = format!(
@@ -1518,6 +1536,12 @@ pub fn check(case: &Case) -> Result<()> {
         "{}",
         fluid_sph::gpu::resident::describe_gpu_form(&rc.scheme)
     );
+    if let Some(r) = &case.reference {
+        println!(
+            "{}",
+            describe_reference(&r.load(case, &wamit_modes_of(&rc), rc.density)?)
+        );
+    }
     println!(
         "{}",
         describe_wall_roughness(rc.scheme.h_coefficient, rc.spec.tank.layers)
