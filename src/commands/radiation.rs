@@ -1345,8 +1345,6 @@ impl RunEstimate {
 /// README, "Boundary roughness").
 const ROUGHNESS_WARNING: f64 = 1e-3;
 
-/// `check`'s line on how rough the hull's particle surface is for this h/dx
-/// ([`fluid_sph::roughness`]), with a warning where it inflates the force damping.
 /// A line for `check`: the reference table's size and what of it matches the case.
 fn describe_reference(r: &crate::case::LoadedReference) -> String {
     let what = if r.checked_keys.is_empty() {
@@ -1364,6 +1362,8 @@ fn describe_reference(r: &crate::case::LoadedReference) -> String {
     )
 }
 
+/// `check`'s line on how rough the hull's particle surface is for this h/dx
+/// ([`fluid_sph::roughness`]), with a warning where it inflates the force damping.
 fn describe_wall_roughness(h_coefficient: f64, layers: usize) -> String {
     let r = fluid_sph::roughness::lattice_wall_roughness(h_coefficient, layers);
     let mut line = format!(
