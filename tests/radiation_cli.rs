@@ -464,7 +464,7 @@ fn check_accepts_the_shifting_rectangle_cases() {
         // the same scheme on the section with rounded bilges
         (
             "heave-rectangle-bilge.toml",
-            &["heave-w2.5057", "heave-w3.1321"][..],
+            &["heave-w1.8793", "heave-w2.5057", "heave-w3.1321"][..],
         ),
     ] {
         let s = ok(&common::bin()
@@ -479,6 +479,10 @@ fn check_accepts_the_shifting_rectangle_cases() {
             s.contains("because of particle shifting") && s.contains("consistent"),
             "{case}: {s}"
         );
+        // both run their longest wave in the 8 m tank (the rounded case by an override)
+        let longest = s.lines().find(|l| l.starts_with("heave-w1.8793")).unwrap();
+        let depth: f64 = longest.split_whitespace().nth(2).unwrap().parse().unwrap();
+        assert_eq!(depth, 8.0, "{case}: {longest}");
     }
 }
 
