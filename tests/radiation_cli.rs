@@ -499,13 +499,7 @@ fn a_reference_for_another_hull_is_refused_before_the_sweep() {
         assert!(text.contains(from), "no `{from}` in\n{text}");
         text.replacen(from, to, 1)
     };
-    let absolute = |text: &str| {
-        edit(
-            text,
-            "csv = \"reference/",
-            &format!("csv = \"{}/", refs.display()),
-        )
-    };
+    let absolute = common::with_shipped_reference;
     let bilge = std::fs::read_to_string(root.join("cases/heave-rectangle-bilge.toml")).unwrap();
     let sharp = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
     let broken_csv = dir.join("broken.csv");
@@ -603,7 +597,9 @@ fn check_accepts_the_circular_section_cases() {
         assert_eq!(s.contains("warning: above 1e-3"), rough, "{case}: {s}");
     }
     // a submerged circle's amplitude is bounded by the water over its top (2 m here)
-    let base = std::fs::read_to_string(root.join("cases/heave-circle-submerged.toml")).unwrap();
+    let base = common::with_shipped_reference(
+        &std::fs::read_to_string(root.join("cases/heave-circle-submerged.toml")).unwrap(),
+    );
     let dir = common::temp_dir("rad", "check-submerged");
     let case = dir.join("deep.toml");
     std::fs::write(&case, base.replace("amplitude = 0.1", "amplitude = 2.5")).unwrap();
@@ -621,7 +617,9 @@ fn check_accepts_the_circular_section_cases() {
 #[test]
 fn check_warns_of_walls_thinner_than_the_kernel() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let base = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
+    let base = common::with_shipped_reference(
+        &std::fs::read_to_string(root.join("cases/default.toml")).unwrap(),
+    );
     // the default case runs at h = 2 dx with 4 layers
     assert!(base.contains("h_coefficient = 2.0\n") && base.contains("layers = 4 "));
     let dir = common::temp_dir("rad", "check-layers");
@@ -662,7 +660,9 @@ fn check_prints_the_jobs_and_refuses_inconsistent_cases() {
     ] {
         assert!(s.contains(j), "{s}");
     }
-    let base = std::fs::read_to_string(root.join("cases/barge-quick.toml")).unwrap();
+    let base = common::with_shipped_reference(
+        &std::fs::read_to_string(root.join("cases/barge-quick.toml")).unwrap(),
+    );
     let dir = common::temp_dir("rad", "check");
     for (from, to, key) in [
         (

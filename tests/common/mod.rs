@@ -45,3 +45,14 @@ pub fn refused(cmd: &mut Command, what: &str) -> String {
     assert!(!err.contains("panicked"), "{what}: {err}");
     err
 }
+
+/// The text of a shipped case with its `[reference]` table's path, relative to
+/// `cases/`, made absolute: a copy written elsewhere still finds its table, which
+/// `check` and `sweep` read and compare with the hull. Panics if the case names no
+/// table there.
+pub fn with_shipped_reference(text: &str) -> String {
+    let from = "csv = \"reference/";
+    assert!(text.contains(from), "no `{from}` in\n{text}");
+    let cases = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases");
+    text.replace(from, &format!("csv = \"{}/reference/", cases.display()))
+}
