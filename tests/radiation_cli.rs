@@ -451,8 +451,8 @@ fn finished_jobs_are_not_run_again(
 }
 
 /// The rectangle's cases with α = 0 and particle shifting, sharp and with rounded
-/// bilges, pass `check` with their frequencies, and `check` says that the GPU whole
-/// step would not run their shifting.
+/// bilges, pass `check` with their frequencies, and `check` says that the GPU backend
+/// would run their whole step there, shifting included.
 #[test]
 fn check_accepts_the_shifting_rectangle_cases() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
@@ -476,7 +476,7 @@ fn check_accepts_the_shifting_rectangle_cases() {
             assert!(s.contains(job), "{case}: {s}");
         }
         assert!(
-            s.contains("because of particle shifting") && s.contains("consistent"),
+            s.contains("the whole step runs on the GPU") && s.contains("consistent"),
             "{case}: {s}"
         );
         // both run their longest wave in the 8 m tank (the rounded case by an override)

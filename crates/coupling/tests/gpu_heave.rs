@@ -1,9 +1,9 @@
 //! A forced-heave radiation run on the GPU backend (the whole step resident there:
 //! body placement and force projection included) gives the same generalised force
 //! history as on the CPU (within 1 % of the dynamic force), on the coarse heaving
-//! rectangle of the built-in default case (a periodic slab), with plain DBC and with
-//! mDBC. With `HYDROELASTIC_REQUIRE_GPU` set (CI) a missing adapter is a failure;
-//! without it the test says it was skipped.
+//! rectangle of the built-in default case (a periodic slab), with plain DBC, with
+//! mDBC, and with mDBC, α = 0 and particle shifting. With `HYDROELASTIC_REQUIRE_GPU`
+//! set (CI) a missing adapter is a failure; without it the test says it was skipped.
 
 use coupling::{BoxHull, Job, RadiationRun, TankDesign};
 use fluid_sph::gpu::{Backend, GpuContext};
@@ -32,9 +32,15 @@ fn forced_heave_forces_agree_between_backends() {
     let mut mdbc = SchemeSpec::with_dx(0.25);
     mdbc.boundary = fluid_sph::BoundaryModel::Mdbc;
     mdbc.h_coefficient = 2.0;
+    // and the shifting cases' α = 0 with particle shifting (and its Taylor correction)
+    let mut shifting = mdbc.clone();
+    shifting.alpha = 0.0;
+    shifting.shifting = Some(2.0);
+    shifting.shifting_correction = true;
     for (what, mut scheme, layers, duration) in [
         ("DBC", SchemeSpec::with_dx(0.25), 2, 0.6),
         ("mDBC", mdbc, 4, 0.6),
+        ("mDBC, alpha = 0, shifting", shifting, 4, 0.6),
     ] {
         scheme.density = 1000.0;
         let (amplitude, worst) = compare(&hull, &scheme, layers, duration);
@@ -103,10 +109,10 @@ fn compare(hull: &BoxHull, scheme: &SchemeSpec, layers: usize, duration: f64) ->
         .fold(0.0f64, |m, (a, b)| m.max((a.1 - b.1).abs()));
     eprintln!(
         "{} ({} steps): dynamic force amplitude {amplitude:.1} N/m, largest CPU–GPU difference {worst:.3e} N/m",
-        if scheme.boundary == fluid_sph::BoundaryModel::Mdbc {
-            "mDBC"
-        } else {
-            "DBC"
+        match (scheme.boundary, scheme.shifting) {
+            (_, Some(_)) => "mDBC, alpha = 0, shifting",
+            (fluid_sph::BoundaryModel::Mdbc, None) => "mDBC",
+            _ => "DBC",
         },
         cpu.len()
     );

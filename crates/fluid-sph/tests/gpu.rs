@@ -31,6 +31,7 @@ fn the_shaders_validate_with_naga() {
         ("pairs.wgsl", fluid_sph::gpu::pairs::SHADER),
         ("sort.wgsl", fluid_sph::gpu::sort::SHADER),
         ("integrate.wgsl", fluid_sph::gpu::integrate::SHADER),
+        ("shifting.wgsl", fluid_sph::gpu::shifting::SHADER),
     ] {
         let module = naga::front::wgsl::parse_str(source)
             .unwrap_or_else(|e| panic!("{name} does not parse: {e}"));
@@ -277,6 +278,12 @@ fn state_difference(a: &Simulation, b: &Simulation) -> (f64, f64, f64) {
 /// checks that the particle fields agree within f32 tolerance and the clocks within
 /// 1e-5; returns the GPU run.
 fn whole_step_agrees(setup: &Setup, steps: u64, what: &str) -> Simulation {
+    whole_step_difference(setup, steps, what).0
+}
+
+/// [`whole_step_agrees`], returning the largest differences too (position in dx,
+/// velocity, density: [`state_difference`]).
+fn whole_step_difference(setup: &Setup, steps: u64, what: &str) -> (Simulation, (f64, f64, f64)) {
     let mut cpu = with_backend(setup, Backend::Cpu);
     let mut gpu = with_backend(setup, Backend::Gpu);
     assert!(
@@ -309,7 +316,7 @@ fn whole_step_agrees(setup: &Setup, steps: u64, what: &str) -> Simulation {
     assert!(dp < 1e-3, "{what}: {dp:e} dx");
     assert!(dv < 1e-3 * speed.max(0.01), "{what}: {dv:e} m/s");
     assert!(dr < 0.05, "{what}: {dr:e} kg/m³");
-    gpu
+    (gpu, (dp, dv, dr))
 }
 
 /// Keeps the half x > `mid` of a tank and puts a symmetry plane at x = mid.
@@ -414,6 +421,38 @@ fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
     );
 }
 
+/// The still tank slab (0.05 m particles) with ghost nodes on its walls, set moving in
+/// cells symmetric about its middle, and halved there by a symmetry plane at x = const.
+fn moving_half_tank() -> Setup {
+    let tank = HydrostaticTank::adami(0.05);
+    let mut still = tank.setup(tank.scheme());
+    // (the case builds its walls without ghost nodes: mirrored here across the water's
+    // box, the tank's inner faces)
+    let ghosts = fluid_sph::setup::wall_ghost_offsets(
+        &still.particles.pos,
+        [0.0, f64::NEG_INFINITY, 0.0],
+        [tank.width, f64::INFINITY, f64::INFINITY],
+    );
+    for (i, o) in ghosts.into_iter().enumerate() {
+        if !still.particles.kind[i].is_fluid() {
+            still.particles.ghost[i] = o;
+        }
+    }
+    let mid = 0.5 * tank.width;
+    // set moving in cells 0.4 m wide, symmetric across the plane (w = 0.2 m/s
+    // cos(2π (x − mid)/0.4 m)), so the floor's ghost nodes next to the plane see a
+    // density field curved across it, which only the mirrored fluid rows give (a
+    // linear field mDBC's interpolation reproduces with half the support missing)
+    for i in 0..still.particles.len() {
+        if still.particles.kind[i].is_fluid() {
+            let x = still.particles.pos[i][0] - mid;
+            still.particles.vel[i][2] = 0.2 * (2.0 * std::f64::consts::PI * x / 0.4).cos();
+        }
+    }
+    halve_at(&mut still, mid);
+    still
+}
+
 /// mDBC on the resident GPU step against the CPU backend: boundary particles with ghost
 /// nodes take the fluid's density there on the GPU as on the host. The 3-D dam break
 /// (walls with edges and corners) halved by the y = 0 symmetry plane, the periodic
@@ -449,36 +488,80 @@ fn the_whole_step_with_mdbc_follows_the_cpu_run() {
         150,
         "dam-break slab (periodic y) with mDBC",
     );
-    let tank = HydrostaticTank::adami(0.05);
-    let mut still = tank.setup(tank.scheme());
-    // (the case builds its walls without ghost nodes: mirrored here across the water's
-    // box, the tank's inner faces)
-    let ghosts = fluid_sph::setup::wall_ghost_offsets(
-        &still.particles.pos,
-        [0.0, f64::NEG_INFINITY, 0.0],
-        [tank.width, f64::INFINITY, f64::INFINITY],
-    );
-    for (i, o) in ghosts.into_iter().enumerate() {
-        if !still.particles.kind[i].is_fluid() {
-            still.particles.ghost[i] = o;
-        }
-    }
-    let mid = 0.5 * tank.width;
-    // set moving in cells 0.4 m wide, symmetric across the plane (w = 0.2 m/s
-    // cos(2π (x − mid)/0.4 m)), so the floor's ghost nodes next to the plane see a
-    // density field curved across it, which only the mirrored fluid rows give (a
-    // linear field mDBC's interpolation reproduces with half the support missing)
-    for i in 0..still.particles.len() {
-        if still.particles.kind[i].is_fluid() {
-            let x = still.particles.pos[i][0] - mid;
-            still.particles.vel[i][2] = 0.2 * (2.0 * std::f64::consts::PI * x / 0.4).cos();
-        }
-    }
-    halve_at(&mut still, mid);
     whole_step_agrees(
-        &mdbc(still),
+        &mdbc(moving_half_tank()),
         100,
         "still tank slab with mDBC, half with a mirror at x = const",
+    );
+}
+
+/// Particle shifting on the resident GPU step (gpu/shifting.wgsl) against the CPU
+/// backend's (cpu/shifting.rs): the 3-D dam break halved by the y = 0 symmetry plane
+/// with the Taylor correction, the periodic dam-break slab without it, and the moving
+/// still-tank slab with mDBC halved at x = const (the free surface's band and both
+/// planes' mirror images). Each shifted run must also move away from the unshifted one
+/// by more than the agreement's tolerance (1e-3 dx) and 100 times more than the
+/// backends differ, so the shift is really applied; where corrected, the correction
+/// must change the velocities 10 times more than the backends differ.
+#[test]
+fn the_whole_step_with_shifting_follows_the_cpu_run() {
+    if !adapter_present() {
+        return;
+    }
+    let shifted = |mut s: Setup, correction: bool| {
+        s.scheme.shifting = Some(2.0);
+        s.scheme.shifting_correction = correction;
+        s
+    };
+    let check = |setup: Setup, steps: u64, what: &str| {
+        let (gpu, (backends, backends_v, _)) = whole_step_difference(&setup, steps, what);
+        let cpu_run = |shifting, correction| {
+            let mut other = setup.clone();
+            other.scheme.shifting = shifting;
+            other.scheme.shifting_correction = correction;
+            let mut sim = with_backend(&other, Backend::Cpu);
+            sim.advance(steps, &mut AtRest(0)).unwrap();
+            sim
+        };
+        if setup.scheme.shifting_correction {
+            let (_, dv, _) = state_difference(&cpu_run(setup.scheme.shifting, false), &gpu);
+            eprintln!("{what}: the correction changed the velocities by {dv:.2e} m/s");
+            assert!(
+                dv > 10.0 * backends_v,
+                "{what}: the correction changed the velocities by only {dv:e} m/s (backends: {backends_v:e} m/s)"
+            );
+        }
+        let (dp, dv, _) = state_difference(&cpu_run(None, false), &gpu);
+        eprintln!("{what}: the shift moved the state by {dp:.2e} dx, {dv:.2e} m/s");
+        assert!(
+            dp > 1e-3 && dp > 100.0 * backends,
+            "{what}: shifting changed the positions by only {dp:e} dx (backends: {backends:e} dx)"
+        );
+    };
+    let db = DamBreak::koshizuka_oka(
+        8,
+        Layout::ThreeD {
+            width: 0.0912,
+            half: true,
+        },
+    );
+    check(
+        shifted(db.setup(db.scheme()), true),
+        120,
+        "3-D dam break with shifting and its correction, half with a mirror at y = 0",
+    );
+    let db = DamBreak::koshizuka_oka(20, Layout::Slab { layers: 1 });
+    check(
+        shifted(db.setup(db.scheme()), false),
+        150,
+        "dam-break slab (periodic y) with shifting",
+    );
+    let mut still = moving_half_tank();
+    still.scheme.boundary = fluid_sph::BoundaryModel::Mdbc;
+    check(
+        shifted(still, true),
+        100,
+        "moving tank slab with mDBC and corrected shifting, half with a mirror at x = const",
     );
 }
 

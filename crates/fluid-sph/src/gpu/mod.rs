@@ -3,9 +3,9 @@
 //! * resident ([`resident`]): the whole step on the GPU — binning and counting sort
 //!   ([`sort`]), the pair terms ([`pairs`]), the time-step reduction and the symplectic
 //!   update with damping zones, periodic y, symmetry planes and the stability checks
-//!   ([`integrate`]), mDBC's boundary densities ([`mdbc`]), the body's placement and
-//!   force projection ([`body`]) — for DBC and mDBC without particle shifting or
-//!   Antuono diffusion ([`resident::unsupported`]). Particles stay on the GPU: a batch
+//!   ([`integrate`]), mDBC's boundary densities ([`mdbc`]), particle shifting
+//!   ([`shifting`]), the body's placement and force projection ([`body`]) — for DBC and
+//!   mDBC without Antuono diffusion ([`resident::unsupported`]). Particles stay on the GPU: a batch
 //!   of steps without a body reads back only the time steps and the flags; with a body,
 //!   each evaluation reads back the generalised forces the driver needs.
 //! * pair stage: for every other case the host builds the sorted view (cells, ghosts)
@@ -20,6 +20,7 @@ pub mod integrate;
 pub mod mdbc;
 pub mod pairs;
 pub mod resident;
+pub mod shifting;
 pub mod sort;
 
 use crate::SphError;

@@ -4,7 +4,8 @@
 //! ([`super::sort`]), the pair kernel of the pair stage ([`super::pairs`]) sums over it,
 //! and the time step, predictor, corrector, damping zones, symmetry planes and stability
 //! checks run there too ([`super::integrate`]), as do mDBC's boundary densities
-//! ([`super::mdbc`]) and the body's placement and force projection ([`super::body`]).
+//! ([`super::mdbc`]), particle shifting ([`super::shifting`]) and the body's placement
+//! and force projection ([`super::body`]).
 //! Without a body a batch of steps is one submission and only the time steps and the
 //! flags come back; with one, each evaluation also returns the generalised forces. The
 //! host copy is brought up to date by [`GpuResident::download`]. Which cases it takes:
@@ -14,6 +15,7 @@ use super::body::{BodyStage, StepArrays};
 use super::integrate::{Clock, Integrator, NONE, PairArrays, StepParams};
 use super::mdbc::MdbcStage;
 use super::pairs::{GpuPairs, Params, WORKGROUP};
+use super::shifting::{ShiftInputs, ShiftingStage};
 use super::sort::{Sorter, StateBuffers};
 use super::{bind, host_buffer, map_read, read_back, storage_buffer, uniform_buffer, workgroups};
 use crate::SphError;
@@ -116,8 +118,6 @@ pub fn scheme_gap(s: &SchemeSpec) -> Option<&'static str> {
         Some("fluid.gpu_whole_step = false")
     } else if s.density_diffusion == DensityDiffusion::Antuono && s.delta > 0.0 {
         Some("Antuono diffusion")
-    } else if s.shifting.is_some() {
-        Some("particle shifting")
     } else {
         None
     }
@@ -251,6 +251,7 @@ pub struct GpuResident {
     pair_groups: (u32, u32),
     body: Option<BodyStage>,
     mdbc: Option<MdbcStage>,
+    shifting: Option<ShiftingStage>,
     report: wgpu::Buffer,
     stage_clock: Option<StageClock>,
     timings: std::cell::Cell<ResidentTimings>,
@@ -464,6 +465,34 @@ impl GpuResident {
                 )
             })
             .transpose()?;
+        let shifting = scheme
+            .shifting
+            .map(|coefficient| {
+                let settings = crate::cpu::shifting::Shifting {
+                    coefficient,
+                    ..crate::cpu::shifting::Shifting::for_lattice(
+                        coefficient,
+                        &constants.kernel,
+                        constants.dx,
+                    )
+                };
+                ShiftingStage::new(
+                    ctx,
+                    n,
+                    &grid,
+                    scheme.cells_per_support,
+                    &constants.kernel,
+                    &settings,
+                    scheme.shifting_correction,
+                    &state,
+                    &ShiftInputs {
+                        props: &props,
+                        key_start: &sorter.key_start,
+                        clock: &integrator.clock,
+                    },
+                )
+            })
+            .transpose()?;
         let outputs = body.as_ref().map_or(0, |b| b.outputs);
         let stage_clock = ctx.timestamps.then(|| StageClock {
             queries: d.create_query_set(&wgpu::QuerySetDescriptor {
@@ -492,6 +521,7 @@ impl GpuResident {
             timings: std::cell::Cell::new(ResidentTimings::default()),
             body,
             mdbc,
+            shifting,
             grid,
             n,
             rho0,
@@ -520,6 +550,11 @@ impl GpuResident {
         (StateBuffers::BYTES + 16 + 16 + 4 + Sorter::BYTES_PER_PARTICLE) as f64
             + Integrator::BYTES_PER_PARTICLE
             + if self.mdbc.is_some() { 16.0 } else { 0.0 }
+            + if self.shifting.is_some() {
+                ShiftingStage::BYTES_PER_PARTICLE
+            } else {
+                0.0
+            }
             + (self.grid.keys() + 1) as f64 * 4.0 / self.n as f64
     }
 
@@ -653,6 +688,17 @@ impl GpuResident {
         pass.dispatch_workgroups(self.pair_groups.0, self.pair_groups.1, 1);
     }
 
+    /// Records the corrector, with the shifting from its evaluation around it.
+    fn encode_correct(&self, pass: &mut wgpu::ComputePass) {
+        if let Some(s) = &self.shifting {
+            s.encode_directions(pass);
+        }
+        self.integrator.encode_correct(pass);
+        if let Some(s) = &self.shifting {
+            s.encode_apply(pass);
+        }
+    }
+
     /// Takes up to `steps` steps (at most one batch) from step number `first` at time
     /// `t`, where gravity is `g`, for a state without a body.
     pub fn run_batch(
@@ -678,7 +724,7 @@ impl GpuResident {
             }
             self.encode_evaluation(&mut enc, false);
             let mut pass = self.begin(&mut enc, "corrector", Stage::Integrate);
-            self.integrator.encode_correct(&mut pass);
+            self.encode_correct(&mut pass);
             self.integrator.encode_finish(&mut pass);
         }
         let Report {
@@ -822,7 +868,7 @@ impl GpuResident {
         {
             let mut p = self.begin(&mut enc, "body forces and corrector", Stage::Integrate);
             body.encode_forces(&mut p);
-            self.integrator.encode_correct(&mut p);
+            self.encode_correct(&mut p);
         }
         let (forces_half, _) = split(&self.report(enc, 1)?.generalised);
         // the body at t + dt, then damping, mirrors, checks
@@ -896,7 +942,9 @@ impl GpuResident {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{body, integrate, mdbc, pairs, sort, storage_buffers_per_entry_point};
+    use super::super::{
+        body, integrate, mdbc, pairs, shifting, sort, storage_buffers_per_entry_point,
+    };
     use super::STORAGE_BUFFERS_NEEDED;
 
     /// The adapter check in `GpuResident::new` must name the most storage buffers any
@@ -910,6 +958,7 @@ mod tests {
             ("integrate", integrate::SHADER),
             ("body", body::SHADER),
             ("mdbc", mdbc::SHADER),
+            ("shifting", shifting::SHADER),
         ];
         let mut most = (String::new(), 0);
         for (file, shader) in shaders {
