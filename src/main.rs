@@ -294,6 +294,26 @@ enum Validation {
     },
 }
 
+/// The benchmark's particle shifting, to time its cost on each backend.
+#[derive(clap::Args)]
+struct BenchShifting {
+    /// Particle shifting with this coefficient A (as `fluid.shifting`, e.g. 2) [off].
+    #[arg(long)]
+    shifting: Option<f64>,
+    /// With --shifting, its Taylor correction too (as `fluid.shifting_correction`).
+    #[arg(long)]
+    shifting_correction: bool,
+}
+
+impl BenchShifting {
+    fn spec(&self) -> commands::bench::BenchShifting {
+        commands::bench::BenchShifting {
+            coefficient: self.shifting,
+            correction: self.shifting_correction,
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum BenchCase {
     /// The reference code's 171,496-particle dam break of shared/bench/.
@@ -311,6 +331,8 @@ enum BenchCase {
         /// terms (the host integrating) [cpu, and gpu when an adapter exists].
         #[arg(long, value_delimiter = ',')]
         backend: Vec<String>,
+        #[command(flatten)]
+        shifting: BenchShifting,
     },
     /// A 3-D dam break of about the paper's particle count (4 million by default).
     Large {
@@ -327,6 +349,8 @@ enum BenchCase {
         /// terms (the host integrating) [cpu, and gpu when an adapter exists].
         #[arg(long, value_delimiter = ',')]
         backend: Vec<String>,
+        #[command(flatten)]
+        shifting: BenchShifting,
     },
 }
 
@@ -509,11 +533,12 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     steps,
                     threads,
                     backend,
+                    shifting,
                 },
         } => {
             set_threads(threads)?;
             let b = commands::bench::backends(&backend)?;
-            commands::bench::dam_break(&particles, steps.max(2), &b)?;
+            commands::bench::dam_break(&particles, steps.max(2), &b, &shifting.spec())?;
         }
         Command::Bench {
             case:
@@ -522,11 +547,12 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     steps,
                     threads,
                     backend,
+                    shifting,
                 },
         } => {
             set_threads(threads)?;
             let b = commands::bench::backends(&backend)?;
-            commands::bench::large(particles, steps.max(2), &b)?;
+            commands::bench::large(particles, steps.max(2), &b, &shifting.spec())?;
         }
     }
     Ok(())

@@ -18,6 +18,38 @@ use fluid_sph::{AtRest, DensityDiffusion, LinearBody, SchemeSpec, Setup, Simulat
 /// Particle spacing of the bench case (m).
 const DP: f64 = 0.0085;
 
+/// Particle shifting for a bench case (`--shifting`, `--shifting-correction`), so its
+/// cost can be timed per backend; none by default, as in the reference formulation.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BenchShifting {
+    /// The coefficient A, or none.
+    pub coefficient: Option<f64>,
+    /// With the Taylor correction.
+    pub correction: bool,
+}
+
+impl BenchShifting {
+    /// Sets the shifting of `setup`'s scheme, refusing what the scheme would refuse with
+    /// the option's name.
+    fn apply(&self, setup: &mut Setup) -> Result<()> {
+        setup.scheme.shifting = self.coefficient;
+        setup.scheme.shifting_correction = self.correction;
+        setup
+            .scheme
+            .validate()
+            .context("--shifting / --shifting-correction")?;
+        if let Some(a) = self.coefficient {
+            let correction = if self.correction {
+                " with its Taylor correction"
+            } else {
+                ""
+            };
+            println!("particle shifting: A = {a}{correction}");
+        }
+        Ok(())
+    }
+}
+
 /// A backend to time: `whole_step` false is the GPU evaluating only the pair terms
 /// (`fluid.gpu_whole_step = false`), named `gpu-pairs` on the command line.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -163,7 +195,12 @@ fn time_backends(setup: &Setup, steps: u64, backends: &[BenchBackend]) -> Result
 }
 
 /// The 171k dam break of `shared/bench/`.
-pub fn dam_break(particles: &Path, steps: u64, backends: &[BenchBackend]) -> Result<()> {
+pub fn dam_break(
+    particles: &Path,
+    steps: u64,
+    backends: &[BenchBackend],
+    shifting: &BenchShifting,
+) -> Result<()> {
     let tables = crate::case::FluidTables {
         particles: Some(crate::case::ParticleFileSpec {
             csv: particles.to_path_buf(),
@@ -179,10 +216,11 @@ pub fn dam_break(particles: &Path, steps: u64, backends: &[BenchBackend]) -> Res
             particles.display()
         )
     })?;
-    let setup = Setup {
+    let mut setup = Setup {
         body: LinearBody::default(),
         ..setup
     };
+    shifting.apply(&mut setup)?;
     println!(
         "case: DualSPHysics 01_DamBreak, {} particles (dp = {DP} m)",
         setup.particles.len()
@@ -193,7 +231,12 @@ pub fn dam_break(particles: &Path, steps: u64, backends: &[BenchBackend]) -> Res
 
 /// A 3-D Koshizuka–Oka dam break (tank as wide as the column is long, full width)
 /// refined to about `target` particles.
-pub fn large(target: usize, steps: u64, backends: &[BenchBackend]) -> Result<()> {
+pub fn large(
+    target: usize,
+    steps: u64,
+    backends: &[BenchBackend],
+    shifting: &BenchShifting,
+) -> Result<()> {
     let layout = Layout::ThreeD {
         width: 0.146,
         half: false,
@@ -214,7 +257,8 @@ pub fn large(target: usize, steps: u64, backends: &[BenchBackend]) -> Result<()>
     let res = ((trial as f64) * (target as f64 / n0 as f64).cbrt())
         .round()
         .max(4.0) as usize;
-    let setup = build(res);
+    let mut setup = build(res);
+    shifting.apply(&mut setup)?;
     println!(
         "case: 3-D Koshizuka & Oka dam break, L/{res}, {} particles (target {target})",
         setup.particles.len()
