@@ -7,11 +7,17 @@
 # b' from the force and ζ/η at the wave probes against potential flow (a' 0.825,
 # b' 0.213, ζ/η 0.467; shared/reference/README.md §4). Measured on 2 CPU cores
 # (README, "The rectangle with mDBC at h = 2 dx"): b' 0.376 at T/4, 0.325 at T/8.
+# CASE and OMEGA run another rectangle case the same way, e.g. the rounded section on
+# the α = 0 scheme with shifting (whole step on the GPU too):
+#   CASE=cases/heave-rectangle-bilge.toml OMEGA=1.8793 DX="0.25 0.1667 0.125"
+# (its potential flow: cases/reference/heave-rectangle-bilge-r0.5.csv; ω' = 0.6 at
+# T/6 would take about 3.5 h on one CPU core).
 #
 # Uses .gpu-bench/hydroelastic where scripts/gpu-bench-prepare.sh left it (carry
 # [".gpu-bench", ".gl"]), else builds. Environment: DX (the spacings, default
 # "0.25 0.125 0.08333333333333333 0.0625"), JOB_LIMIT (seconds a job, default 150),
-# BACKEND (gpu), PERIODS (8, the case's), OUT (out/gpu-radiation-convergence).
+# BACKEND (gpu), PERIODS (the case's), CASE (cases/default.toml), OMEGA (2.5057, one of
+# the case's frequencies), OUT (out/gpu-radiation-convergence).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${OUT:-out/gpu-radiation-convergence}"
@@ -19,7 +25,8 @@ mkdir -p "$out"
 # shellcheck source=scripts/device-env.sh
 source scripts/device-env.sh
 bin=$(hydroelastic_binary)
-periods="${PERIODS:-8}"
+case="${CASE:-cases/default.toml}"
+omega="${OMEGA:-2.5057}"
 {
   nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv 2>/dev/null || true
   echo "dx (m), draft/dx, particles, steps, a', b' (force), b' spread, zeta/eta at the probes, job seconds"
@@ -27,21 +34,22 @@ periods="${PERIODS:-8}"
     job="$out/dx-$dx"
     mkdir -p "$job"
     # the case without its [reference] (read relative to cases/), at this dx and length
-    sed -e "s/^dx = 0.25$/dx = $dx/" -e "s/^periods = 8$/periods = $periods/" \
-      -e '/^\[reference\]/,$d' cases/default.toml >"$job/case.toml"
+    edits=(-e "s/^dx = 0.25$/dx = $dx/" -e '/^\[reference\]/,$d')
+    if [ -n "${PERIODS:-}" ]; then edits+=(-e "s/^periods = [0-9]*$/periods = $PERIODS/"); fi
+    sed "${edits[@]}" "$case" >"$job/case.toml"
     grep -q "^dx = $dx$" "$job/case.toml" || { echo "dx not set in $job/case.toml" >&2; exit 1; }
     "$bin" check "$job/case.toml" | grep -E "^(heave-|on the GPU)"
     start=$(date +%s)
-    if timeout "${JOB_LIMIT:-150}" "$bin" run "$job/case.toml" --mode heave --omega 2.5057 \
+    if timeout "${JOB_LIMIT:-150}" "$bin" run "$job/case.toml" --mode heave --omega "$omega" \
       --backend "${BACKEND:-gpu}" --quiet --out "$job/run" >"$job/log.txt" 2>&1; then
       if ! command -v python3 >/dev/null; then
-        echo "$dx: done in $(($(date +%s) - start)) s; no python3 here: $job/run/heave-w2.5057/result.json"
+        echo "$dx: done in $(($(date +%s) - start)) s; no python3 here: $job/run/heave-w$omega/result.json"
         continue
       fi
-      python3 - "$job/run" "$dx" "$(($(date +%s) - start))" <<'EOF'
+      python3 - "$job/run" "$dx" "$(($(date +%s) - start))" "$omega" <<'EOF'
 import json, math, sys
-run, dx, secs = sys.argv[1], float(sys.argv[2]), sys.argv[3]
-r = json.load(open(f"{run}/heave-w2.5057/result.json"))
+run, dx, secs, omega = sys.argv[1], float(sys.argv[2]), sys.argv[3], sys.argv[4]
+r = json.load(open(f"{run}/heave-w{omega}/result.json"))
 c = r["result"]["coefficients"][0]
 rbt, s = 2000.0, math.sqrt(2.0 / 19.62)  # rho B T (kg/m), sqrt(B / 2g) (s)
 waves = " ".join(f"{w['wavelengths']} λ: {w['amplitude_ratio']:.3f}" for w in r.get("waves", []))
