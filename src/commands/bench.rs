@@ -154,13 +154,14 @@ fn time_backends(setup: &Setup, steps: u64, backends: &[BenchBackend]) -> Result
             && t.steps > 0
         {
             let per = 1e3 / t.steps as f64;
-            let sum = t.sort + t.pairs + t.integrate + t.body;
+            let sum = t.sort + t.pairs + t.integrate + t.body + t.shifting;
             println!(
-                "  GPU time per step by stage (timestamps): sort {:.3} ms, pair terms {:.3} ms, integration {:.3} ms, body {:.3} ms; together {:.3} ms of {:.3} ms wall",
+                "  GPU time per step by stage (timestamps): sort {:.3} ms, pair terms {:.3} ms, integration {:.3} ms, body {:.3} ms, shifting {:.3} ms; together {:.3} ms of {:.3} ms wall",
                 t.sort * per,
                 t.pairs * per,
                 t.integrate * per,
                 t.body * per,
+                t.shifting * per,
                 sum * per,
                 1e3 * wall / timed as f64
             );

@@ -361,6 +361,7 @@ fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
         assert_eq!(t.steps, 120);
         assert!(t.sort > 0.0 && t.pairs > 0.0 && t.integrate > 0.0, "{t:?}");
         assert_eq!(t.body, 0.0, "no body");
+        assert_eq!(t.shifting, 0.0, "no shifting");
     }
     let mut again = with_backend(&full, Backend::Gpu);
     again.advance(120, &mut AtRest(0)).unwrap();
@@ -502,7 +503,8 @@ fn the_whole_step_with_mdbc_follows_the_cpu_run() {
 /// planes' mirror images). Each shifted run must also move away from the unshifted one
 /// by more than the agreement's tolerance (1e-3 dx) and 100 times more than the
 /// backends differ, so the shift is really applied; where corrected, the correction
-/// must change the velocities 10 times more than the backends differ.
+/// must change the velocities 10 times more than the backends differ. Where the
+/// adapter records timestamps, the shifting passes are timed as a stage of their own.
 #[test]
 fn the_whole_step_with_shifting_follows_the_cpu_run() {
     if !adapter_present() {
@@ -515,6 +517,10 @@ fn the_whole_step_with_shifting_follows_the_cpu_run() {
     };
     let check = |setup: Setup, steps: u64, what: &str| {
         let (gpu, (backends, backends_v, _)) = whole_step_difference(&setup, steps, what);
+        // where the adapter records timestamps, the shifting passes were timed
+        if let Some(t) = gpu.resident_timings() {
+            assert!(t.shifting > 0.0, "{what}: {t:?}");
+        }
         let cpu_run = |shifting, correction| {
             let mut other = setup.clone();
             other.scheme.shifting = shifting;

@@ -33,7 +33,8 @@ const BATCH: usize = 32;
 /// Bytes of the clock.
 const CLOCK: u64 = std::mem::size_of::<Clock>() as u64;
 
-/// Timestamp queries per submission (two per pass: a batch of 32 steps uses 1152).
+/// Timestamp queries per submission (two per pass: a batch of 32 steps uses 1216, 1344
+/// with shifting).
 const MAX_QUERIES: u32 = 2048;
 
 /// GPU time by stage of the resident step, from timestamps around its passes.
@@ -50,6 +51,8 @@ pub struct ResidentTimings {
     pub integrate: f64,
     /// Placing the body (s).
     pub body: f64,
+    /// Particle shifting: its direction passes and the shift itself (s).
+    pub shifting: f64,
 }
 
 /// The stage a pass belongs to.
@@ -59,6 +62,7 @@ enum Stage {
     Pairs,
     Integrate,
     Body,
+    Shifting,
 }
 
 /// The query set behind [`ResidentTimings`].
@@ -688,14 +692,20 @@ impl GpuResident {
         pass.dispatch_workgroups(self.pair_groups.0, self.pair_groups.1, 1);
     }
 
-    /// Records the corrector, with the shifting from its evaluation around it.
-    fn encode_correct(&self, pass: &mut wgpu::ComputePass) {
+    /// Records `corrector` in a pass labelled `label`, with the shifting from the
+    /// corrector's evaluation in passes of its own around it (timed apart).
+    fn encode_corrector(
+        &self,
+        enc: &mut wgpu::CommandEncoder,
+        label: &str,
+        corrector: impl FnOnce(&mut wgpu::ComputePass),
+    ) {
         if let Some(s) = &self.shifting {
-            s.encode_directions(pass);
+            s.encode_directions(&mut self.begin(enc, "shifting directions", Stage::Shifting));
         }
-        self.integrator.encode_correct(pass);
+        corrector(&mut self.begin(enc, label, Stage::Integrate));
         if let Some(s) = &self.shifting {
-            s.encode_apply(pass);
+            s.encode_apply(&mut self.begin(enc, "shift", Stage::Shifting));
         }
     }
 
@@ -723,8 +733,8 @@ impl GpuResident {
                 self.integrator.encode_predict(&mut pass);
             }
             self.encode_evaluation(&mut enc, false);
-            let mut pass = self.begin(&mut enc, "corrector", Stage::Integrate);
-            self.encode_correct(&mut pass);
+            self.encode_corrector(&mut enc, "corrector", |p| self.integrator.encode_correct(p));
+            let mut pass = self.begin(&mut enc, "finish", Stage::Integrate);
             self.integrator.encode_finish(&mut pass);
         }
         let Report {
@@ -779,6 +789,7 @@ impl GpuResident {
                     Stage::Pairs => &mut timings.pairs,
                     Stage::Integrate => &mut timings.integrate,
                     Stage::Body => &mut timings.body,
+                    Stage::Shifting => &mut timings.shifting,
                 };
                 *slot += s;
             }
@@ -865,11 +876,10 @@ impl GpuResident {
         let mut enc = encoder("body step: corrector");
         body.encode_place(&mut self.begin(&mut enc, "place body", Stage::Body));
         self.encode_evaluation(&mut enc, false);
-        {
-            let mut p = self.begin(&mut enc, "body forces and corrector", Stage::Integrate);
-            body.encode_forces(&mut p);
-            self.encode_correct(&mut p);
-        }
+        self.encode_corrector(&mut enc, "body forces and corrector", |p| {
+            body.encode_forces(p);
+            self.integrator.encode_correct(p);
+        });
         let (forces_half, _) = split(&self.report(enc, 1)?.generalised);
         // the body at t + dt, then damping, mirrors, checks
         body.set_kinematics(&ctx.queue, &driver.full_step(t, dt, &forces_half))?;
