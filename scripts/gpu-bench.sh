@@ -4,7 +4,8 @@
 # second per backend — cpu, gpu (the whole step on the GPU) and gpu-pairs (only the
 # pair terms there) — for the 171k dam break of shared/bench and for a 3-D dam break of
 # about 4 million particles, with GPU bytes per particle and the GPU time per stage from
-# timestamps. On a device machine without Rust or network it runs what
+# timestamps, and the 4 million on the GPU again with particle shifting and its
+# correction. On a device machine without Rust or network it runs what
 # scripts/gpu-bench-prepare.sh left in .gpu-bench/ and .gl/ (carry both); elsewhere it
 # builds. Output goes to $OUT (or ./out/gpu-bench).
 set -euo pipefail
@@ -34,4 +35,6 @@ source scripts/device-env.sh
     echo "no bench particle file here: skipping the 171k dam break"
   fi
   "$bin" bench large --particles 4000000 --steps 10 --backend cpu,gpu,gpu-pairs
+  # particle shifting's cost on the GPU whole step (the radiation cases' alpha = 0 scheme)
+  "$bin" bench large --particles 4000000 --steps 10 --backend gpu --shifting 2 --shifting-correction
 } 2>&1 | tee "$out/gpu-bench.txt"
