@@ -94,7 +94,8 @@ def main():
     # the case that names this file
     print(f'# reference for: {{ hull.section = "box", hull.length = {length}, '
           f"hull.breadth = {a.breadth}, hull.draft = {a.draft}, hull.bilge_radius = 0.0, "
-          f"water.density = {rho}, water.gravity = {g} }}")
+          f"water.density = {rho}, water.gravity = {g}, "
+          f"radiation.depth = {'inf' if a.depth is None else a.depth} }}")
     print("mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread")
     for omega in a.omega:
         A, B = {}, {}

@@ -141,7 +141,8 @@ def main():
     record = [f'hull.section = "{a.shape}"', f"hull.breadth = {a.breadth}", f"hull.draft = {draft}"]
     if a.shape == "box":
         record.append(f"hull.bilge_radius = {r_bilge}")
-    record += [f"water.density = {a.rho}", f"water.gravity = {a.g}"]
+    # the strip is in deep water, which `check` compares with every job's tank depth
+    record += [f"water.density = {a.rho}", f"water.gravity = {a.g}", "radiation.depth = inf"]
     print(f"# reference for: {{ {', '.join(record)} }}")
     print("mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread")
     for w in a.omega:

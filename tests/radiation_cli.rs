@@ -487,8 +487,10 @@ fn check_accepts_the_shifting_rectangle_cases() {
 }
 
 /// A `[reference]` CSV whose record line names another hull or water than the case's is
-/// refused by `check` and by `sweep` before any job runs, naming the key; a record line
-/// that is not an inline table is refused naming its line.
+/// refused by `check` and by `sweep` before any job runs, naming the key; so is one
+/// computed in deep water for a job whose tank is too shallow for its wave, or in
+/// another finite depth; a record line that is not an inline table is refused naming its
+/// line.
 #[test]
 fn a_reference_for_another_hull_is_refused_before_the_sweep() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
@@ -502,6 +504,7 @@ fn a_reference_for_another_hull_is_refused_before_the_sweep() {
     let absolute = common::with_shipped_reference;
     let bilge = std::fs::read_to_string(root.join("cases/heave-rectangle-bilge.toml")).unwrap();
     let sharp = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
+    let barge = std::fs::read_to_string(root.join("cases/barge-quick.toml")).unwrap();
     let broken_csv = dir.join("broken.csv");
     let table = std::fs::read_to_string(refs.join("heave-rectangle-bt2.csv")).unwrap();
     let broken = edit(
@@ -533,6 +536,21 @@ fn a_reference_for_another_hull_is_refused_before_the_sweep() {
             "sea-water",
             edit(&absolute(&sharp), "density = 1000.0", "density = 1025.0"),
             "water.density = 1000.0",
+        ),
+        (
+            // ω' = 0.6 without the override to the 8 m tank: 5 m is 0.29 of its wave
+            "shallow-for-deep-water",
+            edit(
+                &absolute(&bilge),
+                "[[radiation.overrides]]\nomega = 1.8793\ndepth = 8.0\n",
+                "",
+            ),
+            "computed in deep water (radiation.depth = inf on its `# reference for:` line), but job heave-w1.8793 runs in 5 m",
+        ),
+        (
+            "barge-in-deeper-water",
+            edit(&absolute(&barge), "depth = 15.0", "depth = 20.0"),
+            "computed in water 15 m deep",
         ),
         (
             "broken-record",
@@ -569,7 +587,8 @@ fn a_reference_for_another_hull_is_refused_before_the_sweep() {
     std::fs::write(&own, absolute(&bilge)).unwrap();
     let s = ok(&common::bin().arg("check").arg(&own).output().unwrap());
     assert!(
-        s.contains("3 rows, computed for this case's hull.bilge_radius"),
+        s.contains("3 rows, computed for this case's hull.bilge_radius")
+            && s.contains("in deep water, as every job's tank is"),
         "{s}"
     );
 }
@@ -719,9 +738,15 @@ fn every_shipped_reference_table_reads() {
             .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert!(!rows.is_empty(), "{}: {csv} has no rows", path.display());
         let text = std::fs::read_to_string(root.join(csv)).unwrap();
-        assert!(
-            text.lines().any(|l| l.starts_with("# reference for: {")),
-            "{}: {csv} names no hull",
+        let record = text
+            .lines()
+            .find(|l| l.starts_with("# reference for: {"))
+            .unwrap_or_else(|| panic!("{}: {csv} names no hull", path.display()));
+        // and the depth, but for the paper barge's table, which holds two depths
+        assert_eq!(
+            record.contains("radiation.depth = "),
+            !csv.contains("barge-paper"),
+            "{}: {csv}: {record}",
             path.display()
         );
         for r in &rows {

@@ -15,7 +15,9 @@ use serde::Deserialize;
 pub use fluid_case::{BlockSpec, FluidTables, ParticleFileSpec, RunSpec, TankSpec};
 pub use hull::{HullSpec, WaterSpec};
 pub use modes_spec::{ModesSpec, ShapeSource};
-pub use reference::{LoadedReference, RECORD_PREFIX, ReferenceSpec};
+pub use reference::{
+    DEEP_WATER_TANH, JobDepth, LoadedReference, RECORD_PREFIX, ReferenceDepth, ReferenceSpec,
+};
 
 /// A whole case file.
 #[derive(Debug, Clone, Deserialize, Default)]

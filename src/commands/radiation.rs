@@ -977,7 +977,7 @@ pub fn sweep(
     let rc = RadiationCase::from_case(case)?;
     let wm = wamit_modes_of(&rc);
     // read (and check against the hull) before any job runs, not after the last one
-    let reference = load_reference(case, &wm, rc.density)?;
+    let reference = load_reference(case, &rc, &wm)?;
     std::fs::create_dir_all(out)?;
     let all = rc.jobs();
     let (finished, pending): (Vec<&Job>, Vec<&Job>) = all
@@ -1188,16 +1188,29 @@ fn wamit_modes_of(rc: &RadiationCase) -> Vec<coupling::wamit::WamitMode> {
     coupling::wamit::wamit_modes(&names, pitch_slope)
 }
 
-/// The case's `[reference]` rows (none without one), checked against its hull.
+/// The case's `[reference]` rows (none without one), checked against its hull and its
+/// jobs' depths.
 fn load_reference(
     case: &Case,
+    rc: &RadiationCase,
     wm: &[coupling::wamit::WamitMode],
-    density: f64,
 ) -> Result<Vec<Coefficient>> {
     match &case.reference {
-        Some(r) => Ok(r.load(case, wm, density)?.rows),
+        Some(r) => Ok(r.load(case, wm, rc.density, &job_depths(rc))?.rows),
         None => Ok(Vec::new()),
     }
+}
+
+/// Every job's frequency and water depth, for the reference's depth check.
+fn job_depths(rc: &RadiationCase) -> Vec<crate::case::JobDepth> {
+    rc.jobs()
+        .iter()
+        .map(|j| crate::case::JobDepth {
+            name: j.folder(),
+            omega: j.omega,
+            depth: j.tank.depth,
+        })
+        .collect()
 }
 
 fn plot_coefficients(out: &Path, rows: &[Coefficient], reference: &[Coefficient]) -> Result<()> {
@@ -1355,8 +1368,19 @@ fn describe_reference(r: &crate::case::LoadedReference) -> String {
     } else {
         format!("computed for this case's {}", r.checked_keys.join(", "))
     };
+    let depth = match r.depth {
+        Some(crate::case::ReferenceDepth::Deep) => format!(
+            "; in deep water, as every job's tank is (tanh kd ≥ {})",
+            crate::case::DEEP_WATER_TANH
+        ),
+        Some(crate::case::ReferenceDepth::Finite(d)) => {
+            format!("; in water {d} m deep, as every job's tank is")
+        }
+        None => "; it names no depth (radiation.depth), so the jobs' depths were not compared"
+            .to_string(),
+    };
     format!(
-        "reference {}: {} rows, {what}",
+        "reference {}: {} rows, {what}{depth}",
         r.path.display(),
         r.rows.len()
     )
@@ -1539,7 +1563,12 @@ pub fn check(case: &Case) -> Result<()> {
     if let Some(r) = &case.reference {
         println!(
             "{}",
-            describe_reference(&r.load(case, &wamit_modes_of(&rc), rc.density)?)
+            describe_reference(&r.load(
+                case,
+                &wamit_modes_of(&rc),
+                rc.density,
+                &job_depths(&rc)
+            )?)
         );
     }
     println!(
