@@ -472,14 +472,11 @@ impl GpuResident {
         let shifting = scheme
             .shifting
             .map(|coefficient| {
-                let settings = crate::cpu::shifting::Shifting {
+                let settings = crate::cpu::shifting::Shifting::for_lattice(
                     coefficient,
-                    ..crate::cpu::shifting::Shifting::for_lattice(
-                        coefficient,
-                        &constants.kernel,
-                        constants.dx,
-                    )
-                };
+                    &constants.kernel,
+                    constants.dx,
+                );
                 ShiftingStage::new(
                     ctx,
                     n,
