@@ -490,7 +490,7 @@ fn check_accepts_the_shifting_rectangle_cases() {
 /// refused by `check` and by `sweep` before any job runs, naming the key; so is one
 /// computed in deep water for a job whose tank is too shallow for its wave, or in
 /// another finite depth; a record line that is not an inline table is refused naming its
-/// line.
+/// line. `check` lists a wrong table among the case's other problems.
 #[test]
 fn a_reference_for_another_hull_is_refused_before_the_sweep() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
@@ -582,6 +582,21 @@ fn a_reference_for_another_hull_is_refused_before_the_sweep() {
         let written = std::fs::read_dir(&out).map(|d| d.count()).unwrap_or(0);
         assert_eq!(written, 0, "{name}: the sweep wrote into {}", out.display());
     }
+    // check lists a wrong table with the case's other problems, not before them
+    let both = dir.join("both.toml");
+    let text = edit(
+        &absolute(&bilge),
+        "bilge_radius = 0.5",
+        "bilge_radius = 0.25",
+    );
+    std::fs::write(&both, edit(&text, "amplitude = 0.1", "amplitude = 1.5")).unwrap();
+    let e = common::refused(common::bin().arg("check").arg(&both), "both");
+    assert!(
+        e.contains("the case is inconsistent")
+            && e.contains("hull.bilge_radius = 0.5")
+            && e.contains("(radiation.amplitude)"),
+        "{e}"
+    );
     // the case's own table passes, and check says what it compared
     let own = dir.join("own.toml");
     std::fs::write(&own, absolute(&bilge)).unwrap();

@@ -1561,15 +1561,11 @@ pub fn check(case: &Case) -> Result<()> {
         fluid_sph::gpu::resident::describe_gpu_form(&rc.scheme)
     );
     if let Some(r) = &case.reference {
-        println!(
-            "{}",
-            describe_reference(&r.load(
-                case,
-                &wamit_modes_of(&rc),
-                rc.density,
-                &job_depths(&rc)
-            )?)
-        );
+        match r.load(case, &wamit_modes_of(&rc), rc.density, &job_depths(&rc)) {
+            Ok(loaded) => println!("{}", describe_reference(&loaded)),
+            // one of the case's problems, listed with the others rather than before them
+            Err(e) => problems.push(format!("{e:#}")),
+        }
     }
     println!(
         "{}",
