@@ -294,26 +294,6 @@ enum Validation {
     },
 }
 
-/// The benchmark's particle shifting, to time its cost on each backend.
-#[derive(clap::Args)]
-struct BenchShifting {
-    /// Particle shifting with this coefficient A (as `fluid.shifting`, e.g. 2) [off].
-    #[arg(long)]
-    shifting: Option<f64>,
-    /// With --shifting, its Taylor correction too (as `fluid.shifting_correction`).
-    #[arg(long)]
-    shifting_correction: bool,
-}
-
-impl BenchShifting {
-    fn spec(&self) -> commands::bench::BenchShifting {
-        commands::bench::BenchShifting {
-            coefficient: self.shifting,
-            correction: self.shifting_correction,
-        }
-    }
-}
-
 #[derive(Subcommand)]
 enum BenchCase {
     /// The reference code's 171,496-particle dam break of shared/bench/.
@@ -332,7 +312,7 @@ enum BenchCase {
         #[arg(long, value_delimiter = ',')]
         backend: Vec<String>,
         #[command(flatten)]
-        shifting: BenchShifting,
+        shifting: commands::bench::BenchShifting,
     },
     /// A 3-D dam break of about the paper's particle count (4 million by default).
     Large {
@@ -350,7 +330,7 @@ enum BenchCase {
         #[arg(long, value_delimiter = ',')]
         backend: Vec<String>,
         #[command(flatten)]
-        shifting: BenchShifting,
+        shifting: commands::bench::BenchShifting,
     },
 }
 
@@ -538,7 +518,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         } => {
             set_threads(threads)?;
             let b = commands::bench::backends(&backend)?;
-            commands::bench::dam_break(&particles, steps.max(2), &b, &shifting.spec())?;
+            commands::bench::dam_break(&particles, steps.max(2), &b, &shifting)?;
         }
         Command::Bench {
             case:
@@ -552,7 +532,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         } => {
             set_threads(threads)?;
             let b = commands::bench::backends(&backend)?;
-            commands::bench::large(particles, steps.max(2), &b, &shifting.spec())?;
+            commands::bench::large(particles, steps.max(2), &b, &shifting)?;
         }
     }
     Ok(())

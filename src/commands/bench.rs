@@ -20,26 +20,28 @@ const DP: f64 = 0.0085;
 
 /// Particle shifting for a bench case (`--shifting`, `--shifting-correction`), so its
 /// cost can be timed per backend; none by default, as in the reference formulation.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, clap::Args)]
 pub struct BenchShifting {
-    /// The coefficient A, or none.
-    pub coefficient: Option<f64>,
-    /// With the Taylor correction.
-    pub correction: bool,
+    /// Particle shifting with this coefficient A (as `fluid.shifting`, e.g. 2) [off].
+    #[arg(long)]
+    pub shifting: Option<f64>,
+    /// With --shifting, its Taylor correction too (as `fluid.shifting_correction`).
+    #[arg(long)]
+    pub shifting_correction: bool,
 }
 
 impl BenchShifting {
     /// Sets the shifting of `setup`'s scheme, refusing what the scheme would refuse with
     /// the option's name.
     fn apply(&self, setup: &mut Setup) -> Result<()> {
-        setup.scheme.shifting = self.coefficient;
-        setup.scheme.shifting_correction = self.correction;
+        setup.scheme.shifting = self.shifting;
+        setup.scheme.shifting_correction = self.shifting_correction;
         setup
             .scheme
             .validate()
             .context("--shifting / --shifting-correction")?;
-        if let Some(a) = self.coefficient {
-            let correction = if self.correction {
+        if let Some(a) = self.shifting {
+            let correction = if self.shifting_correction {
                 " with its Taylor correction"
             } else {
                 ""
