@@ -113,10 +113,13 @@ fn row(first: u32, last: u32, by: f32, bz: f32, flip: vec2<f32>) {
             let dj = measures[j].w;
             near = near || dj < S.threshold;
             grad_div += (f * (dj - t_div)) * r;
-            let v = velr[j];
-            grad_rho += (f * (v.w - t_v.w)) * r;
-            let dv = vec3<f32>(flip.x * v.x, flip.y * v.y, v.z) - t_v.xyz;
-            grad_v += mat3x3<f32>((f * dv.x) * r, (f * dv.y) * r, (f * dv.z) * r);
+            // the Taylor correction's gradients, only where it is asked for
+            if S.correction == 1u {
+                let v = velr[j];
+                grad_rho += (f * (v.w - t_v.w)) * r;
+                let dv = vec3<f32>(flip.x * v.x, flip.y * v.y, v.z) - t_v.xyz;
+                grad_v += mat3x3<f32>((f * dv.x) * r, (f * dv.y) * r, (f * dv.z) * r);
+            }
         }
     }
 }
