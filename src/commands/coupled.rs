@@ -256,6 +256,7 @@ pub fn check(case: &Case) -> Result<()> {
     }
     if p.spec.vacuum {
         println!("in vacuum: no fluid, no buoyancy");
+        println!("the case is consistent");
         return Ok(());
     }
     println!("{}", fluid_sph::gpu::resident::describe_gpu_form(&p.scheme));
