@@ -15,6 +15,8 @@ pub enum Style {
     Line,
     /// Circles at the points.
     Markers,
+    /// Hollow circles at the points (values to be read with caution).
+    HollowMarkers,
 }
 
 /// One named series.
@@ -125,6 +127,10 @@ where
             Style::Markers => c.draw_series(
                 pts.into_iter()
                     .map(move |p| Circle::new(p, 4, colour.filled())),
+            ),
+            Style::HollowMarkers => c.draw_series(
+                pts.into_iter()
+                    .map(move |p| Circle::new(p, 5, colour.stroke_width(2))),
             ),
         }
         .map_err(|e| anyhow!("{e:?}"))?;

@@ -31,10 +31,12 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread"
+        "mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread,past_reflections"
     );
     let row: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(&row[..2], &["heave", "heave"]);
+    // the default's window closes before the reflections are back
+    assert_eq!(row[7], "false", "{row:?}");
     let a: f64 = row[3].parse().unwrap();
     let b: f64 = row[4].parse().unwrap();
     // potential flow at ω' = 0.8 (shared/reference/README.md §4): a' = 0.825, b' = 0.213
@@ -774,4 +776,102 @@ fn every_shipped_reference_table_reads() {
         tables += 1;
     }
     assert!(tables >= 6, "only {tables} reference tables found");
+}
+
+#[test]
+fn every_shipped_run_case_passes_check() {
+    // a shipped case that `check` refuses cannot be run as shipped; the cases without a
+    // [radiation] or [coupled] table are inputs of `modes` and `simulate`
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut checked = Vec::new();
+    for entry in std::fs::read_dir(root.join("cases")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let case: toml::Value = toml::from_str(&text).unwrap();
+        if case.get("radiation").is_none() && case.get("coupled").is_none() {
+            continue;
+        }
+        let o = common::bin().arg("check").arg(&path).output().unwrap();
+        let (out, err) = (
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr),
+        );
+        assert!(
+            o.status.success() && out.contains("the case is consistent"),
+            "{}: {out}\n{err}",
+            path.display()
+        );
+        checked.push((path, out.to_string()));
+    }
+    assert!(checked.len() >= 12, "only {} cases checked", checked.len());
+    // the paper's short tanks at 0.2 and 0.4 rad/s are run knowingly, and check says so
+    // for each of the four modes at both
+    let (_, paper) = checked
+        .iter()
+        .find(|(p, _)| p.ends_with("barge-paper.toml"))
+        .expect("barge-paper.toml checked");
+    for w in ["0.2000", "0.4000"] {
+        let runs_past = paper
+            .lines()
+            .filter(|l| l.contains(&format!("-w{w}: the analysis window")))
+            .filter(|l| l.contains("runs past the return of waves reflected"))
+            .count();
+        assert_eq!(runs_past, 4, "ω = {w}:\n{paper}");
+    }
+    assert!(!paper.contains("-w0.6000: the analysis window"), "{paper}");
+}
+
+#[test]
+fn a_short_tank_is_refused_unless_the_frequency_accepts_it() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dir = common::temp_dir("rad", "short-tank");
+    let paper = std::fs::read_to_string(root.join("cases/barge-paper.toml")).unwrap();
+    let absolute = common::with_shipped_reference(&paper);
+    let strip = |text: &str, from: &str, to: &str| {
+        assert!(text.contains(from), "no `{from}`");
+        text.replacen(from, to, 1)
+    };
+    // without the acceptance at 0.4 rad/s: the wave zone and the window are refused
+    let refused = strip(
+        &absolute,
+        "wave_zone = 132.1\naccept_short_tank = true\n",
+        "wave_zone = 132.1\n",
+    );
+    let case = dir.join("refused.toml");
+    std::fs::write(&case, &refused).unwrap();
+    let e = common::refused(common::bin().arg("check").arg(&case), "refused");
+    for mode in ["heave", "pitch", "2VB", "3VB"] {
+        assert!(
+            e.contains(&format!(
+                "{mode}-w0.4000: the steady window 15.7–26.1 s is shorter than a period"
+            )) && e.contains(&format!(
+                "{mode}-w0.4000: the wave zone (132.0 m) is under half a wavelength"
+            )),
+            "{mode}: {e}"
+        );
+    }
+    assert!(e.contains("set accept_short_tank = true"), "{e}");
+    assert!(!e.contains("-w0.2000"), "{e}");
+    // 0.2 rad/s without its half-period ramp: 60 s holds no period after a whole one
+    let long_ramp = strip(&absolute, "ramp_periods = 0.5\n", "");
+    let case = dir.join("long-ramp.toml");
+    std::fs::write(&case, &long_ramp).unwrap();
+    let e = common::refused(common::bin().arg("check").arg(&case), "long ramp");
+    assert!(
+        e.contains("heave-w0.2000: the analysis window 31.4–60.0 s is shorter than a period")
+            && e.contains("shorten its ramp (ramp_periods)"),
+        "{e}"
+    );
+    // a negative ramp is refused naming the override's key
+    let negative = strip(&absolute, "ramp_periods = 0.5\n", "ramp_periods = -1.0\n");
+    let case = dir.join("negative.toml");
+    std::fs::write(&case, &negative).unwrap();
+    let e = common::refused(common::bin().arg("check").arg(&case), "negative ramp");
+    assert!(
+        e.contains("radiation.overrides[0].ramp_periods") && e.contains("must be ≥ 0"),
+        "{e}"
+    );
 }

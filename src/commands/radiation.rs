@@ -423,7 +423,7 @@ fn simulate_job(
     let n = sim.particles().len();
     if !quiet {
         eprintln!(
-            "{}: {n} particles, λ = {:.2} m, depth {} m, draft {} m, {:.1} s ({:.1} periods); steady window {:.1}–{:.1} s",
+            "{}: {n} particles, λ = {:.2} m, depth {} m, draft {} m, {:.1} s ({:.1} periods); steady window {:.1}–{:.1} s{}",
             job.folder(),
             run.layout.wavelength,
             run.layout.depth,
@@ -431,7 +431,15 @@ fn simulate_job(
             run.duration,
             run.duration / period,
             run.steady.0,
-            run.steady.1
+            run.steady.1,
+            if run.steady.1 > run.reflection_time {
+                format!(
+                    " (past the reflections' return at {:.1} s: accept_short_tank)",
+                    run.reflection_time
+                )
+            } else {
+                String::new()
+            }
         );
     }
     let layout = run.layout.clone();
@@ -1085,6 +1093,21 @@ pub fn sweep(
             stale.join(", ")
         );
     }
+    let past: Vec<String> = reports
+        .iter()
+        .filter(|r| r.result.past_reflections)
+        .map(|r| r.result.job.folder())
+        .collect();
+    if !past.is_empty() {
+        eprintln!(
+            "warning: {} of {} jobs were analysed past the return of waves reflected from \
+             the tank's far walls (accept_short_tank): {}; their rows of coefficients.csv \
+             say past_reflections = true",
+            past.len(),
+            collected.len(),
+            past.join(", ")
+        );
+    }
     coupling::table::write_csv(&out.join("coefficients.csv"), &rows)
         .map_err(anyhow::Error::from)?;
     coupling::wamit::write(&out.join("coefficients.1"), &rows, &wm, rc.density)
@@ -1231,17 +1254,29 @@ fn plot_coefficients(out: &Path, rows: &[Coefficient], reference: &[Coefficient]
             ),
             ("damping", |c: &Coefficient| c.damping, "B"),
         ] {
-            let mut pts: Vec<(f64, f64)> = rows
-                .iter()
-                .filter(|c| c.mode_r == r && c.mode_s == s)
-                .map(|c| (c.omega, get(c)))
-                .collect();
-            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            // the jobs analysed past the reflections' return apart, in hollow markers
+            let wcsph = |past: bool| {
+                let mut pts: Vec<(f64, f64)> = rows
+                    .iter()
+                    .filter(|c| c.mode_r == r && c.mode_s == s && c.past_reflections == past)
+                    .map(|c| (c.omega, get(c)))
+                    .collect();
+                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                pts
+            };
             let mut series = vec![Series {
                 name: "WCSPH".into(),
-                points: pts,
+                points: wcsph(false),
                 style: Style::Markers,
             }];
+            let past = wcsph(true);
+            if !past.is_empty() {
+                series.push(Series {
+                    name: "WCSPH, past the reflections' return".into(),
+                    points: past,
+                    style: Style::HollowMarkers,
+                });
+            }
             let mut refp: Vec<(f64, f64)> = reference
                 .iter()
                 .filter(|c| c.mode_r == r && c.mode_s == s)
@@ -1533,21 +1568,45 @@ pub fn check(case: &Case) -> Result<()> {
         }
         if run.steady.1 - run.steady.0 < job.period() {
             problems.push(format!(
-                "{}: the steady window {:.1}–{:.1} s is shorter than a period ({:.1} s): reflections return at {:.1} s; enlarge radiation.tank.wave_zone or shorten the ramp",
+                "{}: the {} window {:.1}–{:.1} s is shorter than a period ({:.1} s): {}",
                 job.folder(),
+                if job.accept_short_tank { "analysis" } else { "steady" },
                 run.steady.0,
                 run.steady.1,
                 job.period(),
-                run.reflection_time
+                if job.accept_short_tank {
+                    "run longer (the override's duration) or shorten its ramp (ramp_periods)"
+                        .to_string()
+                } else {
+                    format!(
+                        "reflections return at {:.1} s; enlarge radiation.tank.wave_zone or shorten the ramp",
+                        run.reflection_time
+                    )
+                }
             ));
+        } else if job.accept_short_tank && run.steady.1 > run.reflection_time {
+            println!(
+                "  warning: {}: the analysis window {:.1}–{:.1} s runs past the return of waves reflected from the far walls ({:.1} s), as the override's accept_short_tank allows; its coefficients are marked past_reflections",
+                job.folder(),
+                run.steady.0,
+                run.steady.1,
+                run.reflection_time
+            );
         }
         if l.damping_zone > 0.0 && l.wave_zone < 0.5 * l.wavelength {
-            problems.push(format!(
+            let near_field = format!(
                 "{}: the wave zone ({:.1} m) is under half a wavelength ({:.1} m): the damping zone reaches into the near field of the hull",
                 job.folder(),
                 l.wave_zone,
                 l.wavelength
-            ));
+            );
+            if job.accept_short_tank {
+                println!("  warning: {near_field} (accepted by the override's accept_short_tank)");
+            } else {
+                problems.push(format!(
+                    "{near_field}; enlarge radiation.tank.wave_zone, or set accept_short_tank = true in this frequency's [[radiation.overrides]] to run it knowingly"
+                ));
+            }
         }
         if (l.draft - rc.hull.draft).abs() > 1e-9 {
             println!(

@@ -44,6 +44,16 @@ pub struct FrequencyOverride {
     /// Simulated time (s).
     #[serde(default)]
     pub duration: Option<f64>,
+    /// Ramp length in periods (overrides `radiation.ramp_periods`).
+    #[serde(default)]
+    pub ramp_periods: Option<f64>,
+    /// Run this frequency in a tank shorter than the wave needs, as the paper's Table 2
+    /// does at ω ≤ 0.4 rad/s: the analysis window runs to the end of the run even after
+    /// waves reflected from the far walls are back at the hull, and a wave zone under
+    /// half a wavelength is allowed. `check` warns instead of refusing, and the
+    /// coefficients are marked `past_reflections` [false].
+    #[serde(default)]
+    pub accept_short_tank: bool,
 }
 
 /// `[radiation]`: the sweep of forced-oscillation runs.
@@ -214,6 +224,14 @@ impl RadiationSpec {
                     ));
                 }
             }
+            if let Some(r) = o.ramp_periods
+                && !(r.is_finite() && r >= 0.0)
+            {
+                return Err(CouplingError::invalid(
+                    format!("radiation.overrides[{i}].ramp_periods"),
+                    format!("must be ≥ 0 (got {r})"),
+                ));
+            }
         }
         Ok(())
     }
@@ -256,9 +274,10 @@ impl RadiationSpec {
             amplitude: o.and_then(|o| o.amplitude).unwrap_or(self.amplitude),
             duration: o.and_then(|o| o.duration),
             periods: self.periods,
-            ramp_periods: self.ramp_periods,
+            ramp_periods: o.and_then(|o| o.ramp_periods).unwrap_or(self.ramp_periods),
             transient_periods: self.transient_periods,
             settle_periods: self.settle_periods,
+            accept_short_tank: o.is_some_and(|o| o.accept_short_tank),
             tank: design,
         }
     }
@@ -284,6 +303,10 @@ pub struct Job {
     /// Settling at rest before the motion starts (whole periods).
     #[serde(default)]
     pub settle_periods: f64,
+    /// Analyse to the end of the run even after reflected waves are back, and allow a
+    /// wave zone under half a wavelength ([`FrequencyOverride::accept_short_tank`]).
+    #[serde(default)]
+    pub accept_short_tank: bool,
     /// The tank for this frequency.
     pub tank: TankDesign,
 }
@@ -331,7 +354,8 @@ pub struct RadiationRun {
     pub restoring: Vec<f64>,
     /// Simulated time.
     pub duration: f64,
-    /// Start and end of the steady window (after ramp and transient, before reflections).
+    /// Start and end of the steady window (after ramp and transient, before reflections
+    /// unless the job accepts a short tank).
     pub steady: (f64, f64),
     /// Time at which waves reflected from the tank's far walls are back at the hull.
     pub reflection_time: f64,
@@ -437,6 +461,10 @@ pub struct JobResult {
     pub draft: f64,
     /// Radiated wavelength.
     pub wavelength: f64,
+    /// The window reaches past the return of waves reflected from the far walls (a job
+    /// that accepts a short tank).
+    #[serde(default)]
+    pub past_reflections: bool,
 }
 
 impl RadiationRun {
@@ -474,7 +502,11 @@ impl RadiationRun {
                 (None, Some(p)) => p * period,
                 (None, None) => (reflection_time - settle).max(start - settle + 4.0 * period),
             };
-        let end = duration.min(reflection_time);
+        let end = if job.accept_short_tank {
+            duration
+        } else {
+            duration.min(reflection_time)
+        };
         // hydrostatic restoring of the effective waterplane (lengths on the lattice);
         // the section case is per metre of length
         let (_, wp_breadth) = layout.waterplane();
@@ -595,11 +627,16 @@ impl RadiationRun {
                 damping: e.damping,
                 added_mass_spread: e.added_mass_spread,
                 damping_spread: e.damping_spread,
+                past_reflections: false,
             });
             windows.extend(w.map(|w| (name.clone(), w)));
             meta = Some(e);
         }
         let e = meta.expect("at least one mode");
+        let past_reflections = e.interval.1 > self.reflection_time + 1e-9;
+        for row in &mut rows {
+            row.past_reflections = past_reflections;
+        }
         let result = JobResult {
             job: self.job.clone(),
             coefficients: rows,
@@ -608,6 +645,7 @@ impl RadiationRun {
             depth: self.layout.depth,
             draft: self.layout.draft,
             wavelength: self.layout.wavelength,
+            past_reflections,
         };
         Ok((result, windows))
     }

@@ -1,6 +1,6 @@
 //! The coefficient table: one row per (forced mode r, force mode s, ω), written to and
 //! read from `coefficients.csv` with the columns
-//! `mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread`.
+//! `mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread,past_reflections`.
 
 use std::path::Path;
 
@@ -26,6 +26,11 @@ pub struct Coefficient {
     pub added_mass_spread: f64,
     /// Spread of B_rs over the windows.
     pub damping_spread: f64,
+    /// The analysis window reaches past the return of waves reflected from the tank's
+    /// far walls (a frequency run in a knowingly short tank, as the paper's Table 2 at
+    /// ω ≤ 0.4 rad/s): the value is not a free-surface radiation coefficient alone.
+    #[serde(default)]
+    pub past_reflections: bool,
 }
 
 /// Writes a table.
@@ -39,8 +44,8 @@ pub fn write_csv(path: &Path, rows: &[Coefficient]) -> Result<(), CouplingError>
         .map_err(|e| CouplingError::Io(format!("{}: {e}", path.display())))
 }
 
-/// Reads a table of the same columns (extra columns are ignored; the spreads may be
-/// missing, as in a potential-flow reference).
+/// Reads a table of the same columns (extra columns are ignored; the spreads and
+/// `past_reflections` may be missing, as in a potential-flow reference).
 pub fn read_csv(path: &Path) -> Result<Vec<Coefficient>, CouplingError> {
     #[derive(Deserialize)]
     struct Row {
@@ -53,6 +58,8 @@ pub fn read_csv(path: &Path) -> Result<Vec<Coefficient>, CouplingError> {
         added_mass_spread: Option<f64>,
         #[serde(default)]
         damping_spread: Option<f64>,
+        #[serde(default)]
+        past_reflections: Option<bool>,
     }
     // lines starting with # are comments (the source of the reference values)
     let mut r = csv::ReaderBuilder::new()
@@ -72,6 +79,7 @@ pub fn read_csv(path: &Path) -> Result<Vec<Coefficient>, CouplingError> {
                 damping: row.damping,
                 added_mass_spread: row.added_mass_spread.unwrap_or(0.0),
                 damping_spread: row.damping_spread.unwrap_or(0.0),
+                past_reflections: row.past_reflections.unwrap_or(false),
             })
         })
         .collect()

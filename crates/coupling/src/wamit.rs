@@ -132,6 +132,7 @@ pub fn read(
             damping: num(f[4])? * density * omega / fac,
             added_mass_spread: 0.0,
             damping_spread: 0.0,
+            past_reflections: false,
         });
     }
     Ok(rows)

@@ -204,7 +204,65 @@ fn subtracting_the_rest_run_removes_the_tanks_own_slow_oscillation() {
     assert!(e.contains("rest run covers"), "{e}");
 }
 
+/// A job that accepts a short tank is analysed to the end of its run, past the return
+/// of the reflected waves, and its coefficients say so; the same job without it stops
+/// its window at the reflections' return.
+#[test]
+fn a_short_tank_job_is_analysed_to_the_end_and_marked() {
+    let (a, b, c) = (3.7e6, 1.9e6, 1.69e7);
+    let (omega, qa) = (1.3, 0.2);
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let reflections = synthetic_run(omega, qa, c).reflection_time;
+    let duration = reflections + 6.0 * period;
+    let long = |accept: bool| {
+        synthetic_run_with(omega, qa, c, |j| {
+            j.duration = Some(duration);
+            j.accept_short_tank = accept;
+        })
+    };
+    let (kept, accepted) = (long(false), long(true));
+    assert_eq!(kept.steady.1, reflections);
+    assert_eq!(accepted.steady.1, duration);
+    let t = uneven_times(period, duration / period, 400.0, 5);
+    let history = ForceHistory {
+        q: t.iter().map(|&ti| qa * (omega * ti).sin()).collect(),
+        forces: vec![
+            t.iter()
+                .map(|&ti| {
+                    a * omega * omega * qa * (omega * ti).sin()
+                        - b * omega * qa * (omega * ti).cos()
+                        - c * qa * (omega * ti).sin()
+                })
+                .collect(),
+        ],
+        t,
+    };
+    let (before, _) = kept.analyse(&history).unwrap();
+    let (past, _) = accepted.analyse(&history).unwrap();
+    assert!(!before.past_reflections && !before.coefficients[0].past_reflections);
+    assert!(past.past_reflections && past.coefficients.iter().all(|r| r.past_reflections));
+    assert!(past.window.1 > reflections && before.window.1 <= reflections);
+    assert!(past.windows > before.windows, "{} windows", past.windows);
+    assert!((past.coefficients[0].added_mass - a).abs() < 1e-4 * a);
+    // the mark survives coefficients.csv
+    let dir = std::env::temp_dir().join(format!("coupling-short-tank-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("coefficients.csv");
+    let rows = [before.coefficients, past.coefficients].concat();
+    write_csv(&path, &rows).unwrap();
+    let back = read_csv(&path).unwrap();
+    assert_eq!(
+        back.iter().map(|r| r.past_reflections).collect::<Vec<_>>(),
+        [false, true]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 fn synthetic_run(omega: f64, qa: f64, c: f64) -> RadiationRun {
+    synthetic_run_with(omega, qa, c, |_| {})
+}
+
+fn synthetic_run_with(omega: f64, qa: f64, c: f64, edit: impl FnOnce(&mut Job)) -> RadiationRun {
     let hull = coupling::BoxHull {
         length: 120.0,
         breadth: 14.0,
@@ -214,7 +272,7 @@ fn synthetic_run(omega: f64, qa: f64, c: f64) -> RadiationRun {
         bilge_radius: 0.0,
     };
     let design = TankDesign::with_depth(30.0);
-    let job = Job {
+    let mut job = Job {
         mode: "heave".into(),
         omega,
         amplitude: qa,
@@ -223,8 +281,10 @@ fn synthetic_run(omega: f64, qa: f64, c: f64) -> RadiationRun {
         ramp_periods: 0.0,
         transient_periods: 1.0,
         settle_periods: 0.0,
+        accept_short_tank: false,
         tank: design,
     };
+    edit(&mut job);
     let modes = [modes::Mode::heave(120.0)];
     let mut scheme = fluid_sph::SchemeSpec::with_dx(1.0);
     scheme.density = 1025.0;
@@ -244,6 +304,7 @@ fn sample_rows() -> Vec<Coefficient> {
         damping: b,
         added_mass_spread: 0.0,
         damping_spread: 0.0,
+        past_reflections: false,
     };
     vec![
         mk("heave", "heave", 1.6, 9.1e6, 2.2e6),

@@ -71,6 +71,7 @@ fn compare(hull: &BoxHull, scheme: &SchemeSpec, layers: usize, duration: f64) ->
         ramp_periods: 0.25,
         transient_periods: 0.0,
         settle_periods: 0.0,
+        accept_short_tank: false,
         tank: design,
     };
     let modes = [modes::Mode::heave(1.0)];
