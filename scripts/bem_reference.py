@@ -96,7 +96,10 @@ def main():
           f"hull.breadth = {a.breadth}, hull.draft = {a.draft}, hull.bilge_radius = 0.0, "
           f"water.density = {rho}, water.gravity = {g}, "
           f"radiation.depth = {'inf' if a.depth is None else a.depth} }}")
-    print("mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread")
+    # and each row its depth, so tables of two depths (the paper's Table 2) can be
+    # concatenated and still be compared job by job
+    print("mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread,depth")
+    depth_column = "inf" if a.depth is None else a.depth
     for omega in a.omega:
         A, B = {}, {}
         for r in names:
@@ -115,7 +118,7 @@ def main():
                 continue
         for r in names:
             for s in names:
-                print(f"{r},{s},{omega},{A[r, s]:.6e},{B[r, s]:.6e},0,0")
+                print(f"{r},{s},{omega},{A[r, s]:.6e},{B[r, s]:.6e},0,0,{depth_column}")
         sys.stdout.flush()
 
 

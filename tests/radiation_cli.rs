@@ -507,6 +507,7 @@ fn a_reference_for_another_hull_is_refused_before_the_sweep() {
     let bilge = std::fs::read_to_string(root.join("cases/heave-rectangle-bilge.toml")).unwrap();
     let sharp = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
     let barge = std::fs::read_to_string(root.join("cases/barge-quick.toml")).unwrap();
+    let paper = std::fs::read_to_string(root.join("cases/barge-paper.toml")).unwrap();
     let broken_csv = dir.join("broken.csv");
     let table = std::fs::read_to_string(refs.join("heave-rectangle-bt2.csv")).unwrap();
     let broken = edit(
@@ -553,6 +554,16 @@ fn a_reference_for_another_hull_is_refused_before_the_sweep() {
             "barge-in-deeper-water",
             edit(&absolute(&barge), "depth = 15.0", "depth = 20.0"),
             "computed in water 15 m deep",
+        ),
+        (
+            // the paper's 0.6 rad/s in 30.69 m, where its table's rows are in 61.64 m
+            "paper-barge-at-0.6-in-shallower-water",
+            edit(
+                &absolute(&paper),
+                "omega = 0.6\namplitude = 1.0\ndepth = 61.64\n",
+                "omega = 0.6\namplitude = 1.0\n",
+            ),
+            "its rows at ω = 0.6 were computed in water 61.64 m deep (their depth column), but job heave-w0.6000 runs in 30.69 m",
         ),
         (
             "broken-record",
@@ -759,11 +770,12 @@ fn every_shipped_reference_table_reads() {
             .lines()
             .find(|l| l.starts_with("# reference for: {"))
             .unwrap_or_else(|| panic!("{}: {csv} names no hull", path.display()));
-        // and the depth, but for the paper barge's table, which holds two depths
-        assert_eq!(
-            record.contains("radiation.depth = "),
-            !csv.contains("barge-paper"),
-            "{}: {csv}: {record}",
+        // and the depth: on the record line, or, for a table of several depths (the
+        // paper barge's), on every row
+        let by_row = coupling::table::parse_csv(&text, csv).unwrap();
+        assert!(
+            record.contains("radiation.depth = ") || by_row.iter().all(|r| r.depth.is_some()),
+            "{}: {csv} names no depth: {record}",
             path.display()
         );
         for r in &rows {

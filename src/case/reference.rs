@@ -24,6 +24,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use coupling::Coefficient;
+use coupling::table::ReferenceRow;
 use serde::Deserialize;
 
 use super::Case;
@@ -66,47 +67,131 @@ pub struct JobDepth {
     pub depth: f64,
 }
 
+/// Where a reference's depth was read, for the messages of the depth check.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum DepthSource {
+    /// `radiation.depth` on the record line: the whole table.
+    Record,
+    /// The `depth` column of the rows at this ω.
+    Rows(f64),
+}
+
+impl DepthSource {
+    /// "it was" / "its rows at ω = … were", and where the reader finds the value.
+    fn describe(self, depth: ReferenceDepth) -> (String, String) {
+        let inf = if depth == ReferenceDepth::Deep {
+            " = inf"
+        } else {
+            ""
+        };
+        match self {
+            DepthSource::Record => (
+                "it was".to_string(),
+                format!("radiation.depth{inf} on its `{RECORD_PREFIX}` line"),
+            ),
+            DepthSource::Rows(w) => (
+                format!("its rows at ω = {w} were"),
+                format!(
+                    "{}their depth column",
+                    if inf.is_empty() { "" } else { "inf in " }
+                ),
+            ),
+        }
+    }
+}
+
 impl ReferenceDepth {
-    /// Refuses the first job whose depth is not the reference's: another finite depth,
-    /// or, for deep water, one where tanh(kd) < [`DEEP_WATER_TANH`].
-    pub fn check(&self, jobs: &[JobDepth], gravity: f64) -> Result<()> {
-        for j in jobs {
-            match *self {
-                ReferenceDepth::Finite(d) => {
-                    if (j.depth - d).abs() > 1e-6 * d {
-                        bail!(
-                            "it was computed in water {d} m deep (radiation.depth on its \
-                             `{RECORD_PREFIX}` line), but job {} runs in {} m \
-                             (radiation.tank.depth, or a [[radiation.overrides]] depth)",
-                            j.name,
-                            j.depth
-                        );
-                    }
+    /// From a `depth` value: `inf` is deep water.
+    fn of(depth: f64) -> Self {
+        if depth == f64::INFINITY {
+            ReferenceDepth::Deep
+        } else {
+            ReferenceDepth::Finite(depth)
+        }
+    }
+
+    /// Refuses a job whose depth is not the reference's: another finite depth, or, for
+    /// deep water, one where tanh(kd) < [`DEEP_WATER_TANH`].
+    fn check_job(&self, j: &JobDepth, gravity: f64, source: DepthSource) -> Result<()> {
+        let (subject, key) = source.describe(*self);
+        match *self {
+            ReferenceDepth::Finite(d) => {
+                if (j.depth - d).abs() > 1e-6 * d {
+                    bail!(
+                        "{subject} computed in water {d} m deep ({key}), but job {} runs in \
+                         {} m (radiation.tank.depth, or a [[radiation.overrides]] depth)",
+                        j.name,
+                        j.depth
+                    );
                 }
-                ReferenceDepth::Deep => {
-                    let k = coupling::dispersion::wave_number(j.omega, j.depth, gravity);
-                    let t = (k * j.depth).tanh();
-                    if t < DEEP_WATER_TANH {
-                        // tanh(kd) = 0.99 where ω² = 0.99 g k
-                        let k_deep = j.omega * j.omega / (DEEP_WATER_TANH * gravity);
-                        let least = DEEP_WATER_TANH.atanh() / k_deep;
-                        bail!(
-                            "it was computed in deep water (radiation.depth = inf on its \
-                             `{RECORD_PREFIX}` line), but job {} runs in {} m, where \
-                             tanh(kd) = {t:.3}: deep water needs tanh(kd) ≥ {DEEP_WATER_TANH}, \
-                             a depth of at least {least:.2} m at ω = {}; deepen the tank \
-                             (radiation.tank.depth, or a [[radiation.overrides]] depth for \
-                             that frequency)",
-                            j.name,
-                            j.depth,
-                            j.omega
-                        );
-                    }
+            }
+            ReferenceDepth::Deep => {
+                let k = coupling::dispersion::wave_number(j.omega, j.depth, gravity);
+                let t = (k * j.depth).tanh();
+                if t < DEEP_WATER_TANH {
+                    // tanh(kd) = 0.99 where ω² = 0.99 g k
+                    let k_deep = j.omega * j.omega / (DEEP_WATER_TANH * gravity);
+                    let least = DEEP_WATER_TANH.atanh() / k_deep;
+                    bail!(
+                        "{subject} computed in deep water ({key}), but job {} runs in {} m, \
+                         where tanh(kd) = {t:.3}: deep water needs tanh(kd) ≥ \
+                         {DEEP_WATER_TANH}, a depth of at least {least:.2} m at ω = {}; \
+                         deepen the tank (radiation.tank.depth, or a [[radiation.overrides]] \
+                         depth for that frequency)",
+                        j.name,
+                        j.depth,
+                        j.omega
+                    );
                 }
             }
         }
         Ok(())
     }
+}
+
+/// The depth the `depth` column gives the rows at `omega`, or `None` where none of them
+/// has one; rows at one frequency that name two depths are refused.
+fn rows_depth_at(rows: &[ReferenceRow], omega: f64) -> Result<Option<ReferenceDepth>> {
+    let mut found: Option<f64> = None;
+    for r in rows
+        .iter()
+        .filter(|r| (r.coefficient.omega - omega).abs() < 1e-9)
+    {
+        match (found, r.depth) {
+            (None, d) => found = d,
+            (Some(a), Some(b)) if a != b && (a - b).abs() > 1e-6 * a.min(b) => {
+                bail!("its rows at ω = {omega} name two depths, {a} and {b} m (depth column)")
+            }
+            _ => {}
+        }
+    }
+    Ok(found.map(ReferenceDepth::of))
+}
+
+/// Checks every job's depth against the reference's: the depth column of the rows at the
+/// job's frequency where they have one, else the record line's `radiation.depth`.
+/// Returns how many jobs were compared with a row's depth.
+fn check_depths(
+    rows: &[ReferenceRow],
+    record: Option<ReferenceDepth>,
+    jobs: &[JobDepth],
+    gravity: f64,
+) -> Result<usize> {
+    let mut by_row = 0;
+    for j in jobs {
+        match rows_depth_at(rows, j.omega)? {
+            Some(d) => {
+                d.check_job(j, gravity, DepthSource::Rows(j.omega))?;
+                by_row += 1;
+            }
+            None => {
+                if let Some(d) = record {
+                    d.check_job(j, gravity, DepthSource::Record)?;
+                }
+            }
+        }
+    }
+    Ok(by_row)
 }
 
 /// A reference table as read, with what was checked of it.
@@ -121,12 +206,15 @@ pub struct LoadedReference {
     pub checked_keys: Vec<String>,
     /// The depth its record line names, which every job's matches (none without).
     pub depth: Option<ReferenceDepth>,
+    /// Jobs compared with the depth of its rows at their frequency (its `depth`
+    /// column), and the jobs of the case.
+    pub jobs_by_row_depth: (usize, usize),
 }
 
 impl ReferenceSpec {
     /// Reads the table, and refuses a CSV whose record line names a hull or water other
-    /// than the case's, or a depth other than that of one of the `jobs`. `wm` and
-    /// `density` dimensionalise a WAMIT file.
+    /// than the case's, or a depth (on the record line, or in a `depth` column) other
+    /// than that of one of the `jobs`. `wm` and `density` dimensionalise a WAMIT file.
     pub fn load(
         &self,
         case: &Case,
@@ -138,26 +226,28 @@ impl ReferenceSpec {
         match (&self.csv, &self.wamit) {
             (Some(p), None) => {
                 let full = base.join(p);
-                let rows = coupling::table::read_csv(&full)
-                    .with_context(|| format!("reference.csv = \"{}\"", p.display()))?;
                 let gravity = case.water.clone().unwrap_or_default().gravity;
-                let (checked_keys, depth) = read_record(&full)
-                    .and_then(|record| match record {
-                        Some(mut record) => {
-                            let depth = take_depth(&mut record)?;
-                            if let Some(d) = &depth {
-                                d.check(jobs, gravity)?;
+                let (rows, checked_keys, depth, by_row) = std::fs::read_to_string(&full)
+                    .with_context(|| format!("{}", full.display()))
+                    .and_then(|text| {
+                        let rows = coupling::table::parse_csv(&text, &full.display().to_string())?;
+                        let (keys, depth) = match parse_record(&text, &full)? {
+                            Some(mut record) => {
+                                let depth = take_depth(&mut record)?;
+                                (check_record(&record, case)?, depth)
                             }
-                            Ok((check_record(&record, case)?, depth))
-                        }
-                        None => Ok((Vec::new(), None)),
+                            None => (Vec::new(), None),
+                        };
+                        let by_row = check_depths(&rows, depth, jobs, gravity)?;
+                        Ok((rows, keys, depth, by_row))
                     })
                     .with_context(|| format!("reference.csv = \"{}\"", p.display()))?;
                 Ok(LoadedReference {
                     path: p.clone(),
-                    rows,
+                    rows: rows.into_iter().map(|r| r.coefficient).collect(),
                     checked_keys,
                     depth,
+                    jobs_by_row_depth: (by_row, jobs.len()),
                 })
             }
             (None, Some(p)) => Ok(LoadedReference {
@@ -166,16 +256,16 @@ impl ReferenceSpec {
                     .with_context(|| format!("reference.wamit = \"{}\"", p.display()))?,
                 checked_keys: Vec::new(),
                 depth: None,
+                jobs_by_row_depth: (0, jobs.len()),
             }),
             _ => bail!("[reference] needs exactly one of csv = \"...\" or wamit = \"...\""),
         }
     }
 }
 
-/// The record line of a reference CSV as a table of tables (`hull`, `water`), or `None`
-/// where the file has none.
-fn read_record(path: &Path) -> Result<Option<toml::Table>> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+/// The record line of a reference CSV's text (read from `path`) as a table of tables
+/// (`hull`, `water`), or `None` where the file has none.
+fn parse_record(text: &str, path: &Path) -> Result<Option<toml::Table>> {
     let Some((n, rest)) = text
         .lines()
         .enumerate()
@@ -351,6 +441,81 @@ mod tests {
         }
     }
 
+    fn rows(text: &str) -> Vec<ReferenceRow> {
+        coupling::table::parse_csv(text, "test.csv").unwrap()
+    }
+
+    #[test]
+    fn a_depth_column_is_compared_with_the_jobs_at_its_rows_frequencies() {
+        let g = 9.81;
+        // the paper barge's table: 61.64 m at 0.6 rad/s, 30.69 m at 0.8
+        let table = rows(
+            "mode_r,mode_s,omega,added_mass,damping,depth\n\
+             heave,heave,0.6,1.1e7,5.7e6,61.64\nheave,pitch,0.6,0,0,61.64\n\
+             heave,heave,0.8,1.0e7,4.0e6,30.69\n",
+        );
+        assert_eq!(table[0].depth, Some(61.64));
+        let jobs = [
+            job(0.2, 61.64),
+            job(0.6, 61.64),
+            job(0.8, 30.69),
+            job(2.0, 30.69),
+        ];
+        // 0.2 and 2.0 have no rows, so only two jobs are compared
+        assert_eq!(check_depths(&table, None, &jobs, g).unwrap(), 2);
+        let e = format!(
+            "{}",
+            check_depths(&table, None, &[job(0.6, 30.69)], g).unwrap_err()
+        );
+        assert!(
+            e.contains("its rows at ω = 0.6 were computed in water 61.64 m deep")
+                && e.contains("job heave-w0.6 runs in 30.69 m"),
+            "{e}"
+        );
+        // the row's depth wins over the record's at its frequency; the record's holds
+        // at the others
+        let finite = Some(ReferenceDepth::Finite(30.69));
+        assert_eq!(check_depths(&table, finite, &jobs[1..], g).unwrap(), 2);
+        let e = format!(
+            "{}",
+            check_depths(&table, finite, &[job(2.0, 61.64)], g).unwrap_err()
+        );
+        assert!(e.contains("it was computed in water 30.69 m deep"), "{e}");
+        // inf is deep water: 5 m is too shallow at ω = 1.8793 (the 2 m rectangle)
+        let deep =
+            rows("mode_r,mode_s,omega,added_mass,damping,depth\nheave,heave,1.8793,1,1,inf\n");
+        assert_eq!(
+            check_depths(&deep, None, &[job(1.8793, 8.0)], g).unwrap(),
+            1
+        );
+        let e = format!(
+            "{}",
+            check_depths(&deep, None, &[job(1.8793, 5.0)], g).unwrap_err()
+        );
+        assert!(
+            e.contains(
+                "its rows at ω = 1.8793 were computed in deep water (inf in their depth column)"
+            ),
+            "{e}"
+        );
+        // rows at one frequency that name two depths, and a depth that is none
+        let two = rows(
+            "mode_r,mode_s,omega,added_mass,damping,depth\nheave,heave,0.6,1,1,61.64\nheave,pitch,0.6,1,1,30.69\n",
+        );
+        let e = format!(
+            "{}",
+            check_depths(&two, None, &[job(0.6, 61.64)], g).unwrap_err()
+        );
+        assert!(e.contains("name two depths, 61.64 and 30.69 m"), "{e}");
+        for bad in ["-3", "0", "deep"] {
+            let text = format!(
+                "mode_r,mode_s,omega,added_mass,damping,depth\nheave,heave,0.6,1,1,{bad}\n"
+            );
+            let e = coupling::table::parse_csv(&text, "test.csv").unwrap_err();
+            assert!(format!("{e}").contains("test.csv row 1"), "{bad}: {e}");
+        }
+    }
+
     #[test]
     fn a_record_s_depth_is_read_and_every_job_s_compared_with_it() {
         let mut r = record("{ hull.breadth = 2.0, radiation.depth = inf }");
@@ -376,12 +541,10 @@ mod tests {
         // passes, in 5 m (0.95) it is refused, naming the job and the depth it needs
         let g = 9.81;
         let deep = ReferenceDepth::Deep;
-        deep.check(&[job(2.5057, 5.0), job(1.8793, 8.0)], g)
-            .unwrap();
+        check_depths(&[], Some(deep), &[job(2.5057, 5.0), job(1.8793, 8.0)], g).unwrap();
         let e = format!(
             "{}",
-            deep.check(&[job(2.5057, 5.0), job(1.8793, 5.0)], g)
-                .unwrap_err()
+            check_depths(&[], Some(deep), &[job(2.5057, 5.0), job(1.8793, 5.0)], g).unwrap_err()
         );
         assert!(e.contains("job heave-w1.8793 runs in 5 m"), "{e}");
         // the least depth, where tanh kd = 0.99 exactly
@@ -395,12 +558,10 @@ mod tests {
         let k = coupling::dispersion::wave_number(1.8793, least, g);
         assert!(((k * least).tanh() - DEEP_WATER_TANH).abs() < 1e-3, "{e}");
         // a finite depth must be the job's
-        finite.check(&[job(1.6, 15.0), job(2.0, 15.0)], g).unwrap();
+        check_depths(&[], Some(finite), &[job(1.6, 15.0), job(2.0, 15.0)], g).unwrap();
         let e = format!(
             "{}",
-            finite
-                .check(&[job(1.6, 15.0), job(2.0, 11.15)], g)
-                .unwrap_err()
+            check_depths(&[], Some(finite), &[job(1.6, 15.0), job(2.0, 11.15)], g).unwrap_err()
         );
         assert!(
             e.contains("15 m deep") && e.contains("job heave-w2 runs in 11.15 m"),

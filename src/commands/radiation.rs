@@ -1411,8 +1411,26 @@ fn describe_reference(r: &crate::case::LoadedReference) -> String {
         Some(crate::case::ReferenceDepth::Finite(d)) => {
             format!("; in water {d} m deep, as every job's tank is")
         }
-        None => "; it names no depth (radiation.depth), so the jobs' depths were not compared"
-            .to_string(),
+        None => String::new(),
+    };
+    let depth = match (r.jobs_by_row_depth, r.depth.is_some()) {
+        ((0, _), true) => depth,
+        ((0, _), false) => {
+            "; it names no depth (radiation.depth, or a depth column), so the jobs' depths were not compared"
+                .to_string()
+        }
+        ((n, jobs), _) if n == jobs => {
+            "; every job's tank has the depth its rows name at the job's frequency (depth column)"
+                .to_string()
+        }
+        ((n, jobs), has_record) => format!(
+            "; {n} of {jobs} jobs have the depth its rows name at their frequency (depth column){}",
+            if has_record {
+                format!(", the others that of its record line{depth}")
+            } else {
+                ", it has no rows at the others' frequencies".to_string()
+            }
+        ),
     };
     format!(
         "reference {}: {} rows, {what}{depth}",

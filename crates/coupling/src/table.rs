@@ -47,6 +47,28 @@ pub fn write_csv(path: &Path, rows: &[Coefficient]) -> Result<(), CouplingError>
 /// Reads a table of the same columns (extra columns are ignored; the spreads and
 /// `past_reflections` may be missing, as in a potential-flow reference).
 pub fn read_csv(path: &Path) -> Result<Vec<Coefficient>, CouplingError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CouplingError::Io(format!("{}: {e}", path.display())))?;
+    Ok(parse_csv(&text, &path.display().to_string())?
+        .into_iter()
+        .map(|r| r.coefficient)
+        .collect())
+}
+
+/// A row of a reference table: the coefficients and, where the table has a `depth`
+/// column, the water depth they were computed in (m; `inf` for deep water).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceRow {
+    /// The coefficients.
+    pub coefficient: Coefficient,
+    /// The row's water depth, if the table gives one.
+    pub depth: Option<f64>,
+}
+
+/// Parses the text of a table (`source` names it in errors): the columns of
+/// [`read_csv`], and an optional `depth` column for a table computed in several depths
+/// (the paper's Table 2 changes the depth with the frequency).
+pub fn parse_csv(text: &str, source: &str) -> Result<Vec<ReferenceRow>, CouplingError> {
     #[derive(Deserialize)]
     struct Row {
         mode_r: String,
@@ -60,26 +82,37 @@ pub fn read_csv(path: &Path) -> Result<Vec<Coefficient>, CouplingError> {
         damping_spread: Option<f64>,
         #[serde(default)]
         past_reflections: Option<bool>,
+        #[serde(default)]
+        depth: Option<f64>,
     }
     // lines starting with # are comments (the source of the reference values)
     let mut r = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
-        .from_path(path)
-        .map_err(|e| CouplingError::Io(format!("{}: {e}", path.display())))?;
+        .from_reader(text.as_bytes());
     r.deserialize::<Row>()
         .enumerate()
         .map(|(i, row)| {
-            let row = row
-                .map_err(|e| CouplingError::Io(format!("{} row {}: {e}", path.display(), i + 1)))?;
-            Ok(Coefficient {
-                mode_r: row.mode_r,
-                mode_s: row.mode_s,
-                omega: row.omega,
-                added_mass: row.added_mass,
-                damping: row.damping,
-                added_mass_spread: row.added_mass_spread.unwrap_or(0.0),
-                damping_spread: row.damping_spread.unwrap_or(0.0),
-                past_reflections: row.past_reflections.unwrap_or(false),
+            let row = row.map_err(|e| CouplingError::Io(format!("{source} row {}: {e}", i + 1)))?;
+            if let Some(d) = row.depth
+                && (d.is_nan() || d <= 0.0)
+            {
+                return Err(CouplingError::Io(format!(
+                    "{source} row {}: depth = {d}: it must be a depth in metres, or inf for deep water",
+                    i + 1
+                )));
+            }
+            Ok(ReferenceRow {
+                coefficient: Coefficient {
+                    mode_r: row.mode_r,
+                    mode_s: row.mode_s,
+                    omega: row.omega,
+                    added_mass: row.added_mass,
+                    damping: row.damping,
+                    added_mass_spread: row.added_mass_spread.unwrap_or(0.0),
+                    damping_spread: row.damping_spread.unwrap_or(0.0),
+                    past_reflections: row.past_reflections.unwrap_or(false),
+                },
+                depth: row.depth,
             })
         })
         .collect()
