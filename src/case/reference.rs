@@ -226,7 +226,7 @@ impl ReferenceSpec {
         match (&self.csv, &self.wamit) {
             (Some(p), None) => {
                 let full = base.join(p);
-                let gravity = case.water.clone().unwrap_or_default().gravity;
+                let gravity = case.water()?.gravity;
                 let (rows, checked_keys, depth, by_row) = std::fs::read_to_string(&full)
                     .with_context(|| format!("{}", full.display()))
                     .and_then(|text| {
@@ -325,7 +325,7 @@ fn check_record(record: &toml::Table, case: &Case) -> Result<Vec<String>> {
         Some(h) => toml::Value::try_from(h)?,
         None => toml::Value::Table(toml::Table::new()),
     };
-    let water = toml::Value::try_from(case.water.clone().unwrap_or_default())?;
+    let water = toml::Value::try_from(case.water()?)?;
     let mut keys = Vec::new();
     for (table, entries) in record {
         let case_table = match table.as_str() {
