@@ -159,3 +159,108 @@ pub fn write_chart(path: &Path, chart: &Chart) -> Result<()> {
     }
     .map_err(|e| anyhow!("cannot draw {}: {e}", path.display()))
 }
+
+/// A scalar field on a regular x-z grid for a colour map, with the outline of a body.
+#[derive(Debug, Clone)]
+pub struct FieldMap {
+    /// Caption.
+    pub title: String,
+    /// Grid abscissae (m).
+    pub xs: Vec<f64>,
+    /// Grid heights (m).
+    pub zs: Vec<f64>,
+    /// Values, z-major (x fastest); `None` where there is no fluid.
+    pub values: Vec<Option<f64>>,
+    /// The colour scale's end: values at ±`scale` are full blue and red.
+    pub scale: f64,
+    /// Closed outline of the body (x, z), drawn over the field.
+    pub outline: Vec<(f64, f64)>,
+}
+
+/// Blue (−1) through white (0) to red (+1).
+fn diverging(v: f64) -> RGBColor {
+    let t = v.clamp(-1.0, 1.0);
+    let fade = |c: u8, t: f64| (255.0 - (255.0 - c as f64) * t) as u8;
+    if t >= 0.0 {
+        RGBColor(fade(178, t), fade(24, t), fade(43, t))
+    } else {
+        RGBColor(fade(33, -t), fade(102, -t), fade(172, -t))
+    }
+}
+
+fn draw_field<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, map: &FieldMap) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+    let half = |v: &[f64]| {
+        if v.len() > 1 {
+            0.5 * (v[1] - v[0])
+        } else {
+            0.5
+        }
+    };
+    let (hx, hz) = (half(&map.xs), half(&map.zs));
+    let (x0, x1) = (map.xs[0] - hx, map.xs[map.xs.len() - 1] + hx);
+    let (z0, z1) = (map.zs[0] - hz, map.zs[map.zs.len() - 1] + hz);
+    let mut c = ChartBuilder::on(&root)
+        .caption(&map.title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, z0..z1)
+        .map_err(|e| anyhow!("{e:?}"))?;
+    c.configure_mesh()
+        .disable_mesh()
+        .x_desc("x (m)")
+        .y_desc("z (m)")
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(|e| anyhow!("{e:?}"))?;
+    let nx = map.xs.len();
+    c.draw_series(map.values.iter().enumerate().filter_map(|(i, v)| {
+        let (x, z) = (map.xs[i % nx], map.zs[i / nx]);
+        v.map(|v| {
+            Rectangle::new(
+                [(x - hx, z - hz), (x + hx, z + hz)],
+                diverging(v / map.scale).filled(),
+            )
+        })
+    }))
+    .map_err(|e| anyhow!("{e:?}"))?;
+    if !map.outline.is_empty() {
+        let mut path = map.outline.clone();
+        path.push(map.outline[0]);
+        c.draw_series(std::iter::once(PathElement::new(
+            path,
+            BLACK.stroke_width(2),
+        )))
+        .map_err(|e| anyhow!("{e:?}"))?;
+    }
+    root.present().map_err(|e| anyhow!("{e:?}"))?;
+    Ok(())
+}
+
+/// Writes the colour map; `.svg` gives SVG, anything else PNG (sized to the grid's
+/// aspect, 900 pixels wide).
+pub fn write_field(path: &Path, map: &FieldMap) -> Result<()> {
+    register_font();
+    if map.xs.is_empty() || map.zs.is_empty() || map.values.len() != map.xs.len() * map.zs.len() {
+        return Err(anyhow!(
+            "cannot draw {}: {} values on a {} × {} grid",
+            path.display(),
+            map.values.len(),
+            map.xs.len(),
+            map.zs.len()
+        ));
+    }
+    let span = |v: &[f64]| (v[v.len() - 1] - v[0]).max(1e-9);
+    let aspect = span(&map.zs) / span(&map.xs);
+    let size = (900, (820.0 * aspect + 110.0).clamp(300.0, 1400.0) as u32);
+    if path.extension().is_some_and(|e| e == "svg") {
+        draw_field(SVGBackend::new(path, size).into_drawing_area(), map)
+    } else {
+        draw_field(BitMapBackend::new(path, size).into_drawing_area(), map)
+    }
+    .map_err(|e| anyhow!("cannot draw {}: {e}", path.display()))
+}

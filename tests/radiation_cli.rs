@@ -165,11 +165,15 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
         "{e}"
     );
     let case = dir.join("rest.toml");
-    std::fs::write(
-        &case,
-        base.replace("periods = 3.5\n", "periods = 3.5\nrest_run = true\n"),
-    )
-    .unwrap();
+    // and the phase-averaged flow, 8 phases a period
+    let text = base
+        .replace("periods = 3.5\n", "periods = 3.5\nrest_run = true\n")
+        .replace(
+            "[radiation.tank]",
+            "[radiation.phase_average]\nphases = 8\n\n[radiation.tank]",
+        );
+    assert!(text.contains("[radiation.phase_average]"));
+    std::fs::write(&case, text).unwrap();
     let out = dir.join("out");
     ok(&common::bin()
         .args(["sweep", "--quiet"])
@@ -248,6 +252,7 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
         (a / 1650.0 - 1.0).abs() < 0.5 && b > 0.0,
         "A = {a}, B = {b}"
     );
+    phase_average_follows_the_motion(&out.join("heave-w2.5057"), 2.5057 * 0.1);
     // asked again, the rest run is read back, not repeated
     let stamp = std::fs::metadata(rest.join("forces.csv"))
         .unwrap()
@@ -270,6 +275,53 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
         stamp
     );
     reanalyse_finished_jobs(&case, &out);
+}
+
+/// The phase average of a heaving section's job in `dir` (8 phases): a vorticity map
+/// per phase, and under the keel's middle the water moves with the hull, w ≈ ω q_a
+/// cos φ (`peak` = ω q_a), up at phase 0 and down at phase 4, at rest at 2 and 6.
+fn phase_average_follows_the_motion(dir: &std::path::Path, peak: f64) {
+    for k in 0..8 {
+        let map = dir.join(format!("phase_average/vorticity_{k}.png"));
+        assert!(
+            std::fs::metadata(&map).is_ok_and(|m| m.len() > 1000),
+            "{}",
+            map.display()
+        );
+    }
+    let text = std::fs::read_to_string(dir.join("phase_average.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("phase,phase_deg,x,z,u,w,vorticity,samples")
+    );
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    let num = |s: &str| s.parse::<f64>().ok();
+    // the node nearest a quarter breadth out and 0.125 m under the keel (z = 4 m)
+    let w_under = |phase: usize| -> f64 {
+        rows.iter()
+            .filter(|r| r[0] == phase.to_string())
+            .filter_map(|r| {
+                let (x, z, w) = (num(&r[2])?, num(&r[3])?, num(&r[5])?);
+                Some(((x - 0.5).abs() + (z - 3.875).abs(), w))
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, w)| w)
+            .unwrap_or_else(|| panic!("no node under the keel at phase {phase}"))
+    };
+    let w: Vec<f64> = (0..8).map(w_under).collect();
+    assert!(
+        w[0] > 0.6 * peak
+            && w[4] < -0.6 * peak
+            && w[2].abs() < 0.3 * peak
+            && w[6].abs() < 0.3 * peak,
+        "w under the keel by phase {w:?} against ω q_a = {peak}"
+    );
+    // every phase was sampled, and some nodes carry a vorticity
+    assert!(rows.iter().all(|r| num(&r[7]).is_some_and(|n| n >= 1.0)));
+    assert!(rows.iter().any(|r| num(&r[6]).is_some_and(f64::is_finite)));
 }
 
 /// `sweep --reanalyse` on the finished sweep of `case` in `out` (a case with a rest
@@ -729,6 +781,17 @@ fn check_prints_the_jobs_and_refuses_inconsistent_cases() {
             "draft = 5.575",
             "draft = 5.575\nbilge_radius = 1.0",
             "hull.bilge_radius",
+        ),
+        // the phase average's grid lies in a section's plane
+        (
+            "[radiation.tank]",
+            "[radiation.phase_average]\n\n[radiation.tank]",
+            "radiation.phase_average: needs a quasi-2-D section run (radiation.section_layers)",
+        ),
+        (
+            "[radiation.tank]",
+            "[radiation.phase_average]\nphases = 8\nbins = 3\n\n[radiation.tank]",
+            "bins",
         ),
     ] {
         assert!(base.contains(from), "{from}");

@@ -453,7 +453,16 @@ fn simulate_job(
         0.5 * (layout.hull_lo[1] + layout.hull_hi[1])
     };
     let probe_dt = period / 40.0;
+    let mut phase_average = rc
+        .spec
+        .phase_average
+        .as_ref()
+        .map(|spec| super::phase_average::start(spec, run, dir, resume))
+        .transpose()?;
     let summary = runner.run(&mut sim, &mut driver, &mut |info, sim, rec| {
+        if let Some(pa) = phase_average.as_mut() {
+            super::phase_average::sample(pa, sim, info.time, info.time + info.dt, run.steady, dir)?;
+        }
         let f = run.whole_body(&info.body_forces);
         let k = &info.body_kinematics;
         let mut row = vec![info.time, k.q[0], k.qdot[0]];
@@ -489,6 +498,9 @@ fn simulate_job(
         }
         Ok(())
     })?;
+    if let Some(pa) = &phase_average {
+        super::phase_average::write_outputs(pa, &run.layout, dir)?;
+    }
     Ok(Simulated {
         particles: n,
         steps: sim.steps(),

@@ -100,6 +100,10 @@ pub struct RadiationSpec {
     /// coefficients per metre of length.
     #[serde(default)]
     pub section_layers: Option<usize>,
+    /// `[radiation.phase_average]`: the flow round a section averaged at fixed phases of
+    /// the motion over the steady window, with its vorticity [none].
+    #[serde(default)]
+    pub phase_average: Option<crate::phase_average::PhaseAverageSpec>,
     /// ParaView output interval (s) [none].
     #[serde(default)]
     pub vtk_interval: Option<f64>,
@@ -126,6 +130,9 @@ impl RadiationSpec {
                 "radiation.section_layers",
                 format!("must be between 1 and 16 (got {n})"),
             ));
+        }
+        if let Some(p) = &self.phase_average {
+            p.validate(self.section_layers.is_some())?;
         }
         crate::check_intervals(&[
             ("radiation.vtk_interval", self.vtk_interval),

@@ -1,0 +1,175 @@
+//! The phase-averaged flow of a section run (`[radiation.phase_average]`): the sums are
+//! kept in `phase_average.json` as the run goes, so a resumed run goes on with them,
+//! and at the end of the run `phase_average.csv` and one vorticity map per phase
+//! (`phase_average/vorticity_<k>.png`) are written.
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use coupling::phase_average::{PhaseAverage, PhaseAverageSpec};
+use coupling::{RadiationRun, SectionShape, TankLayout};
+use fluid_sph::Simulation;
+
+use crate::plot::{FieldMap, write_field};
+
+/// The running sums, beside the job's checkpoint.
+pub const STATE: &str = "phase_average.json";
+
+/// The average to go on with: the sums of the run being resumed, or an empty one.
+pub fn start(
+    spec: &PhaseAverageSpec,
+    run: &RadiationRun,
+    dir: &Path,
+    resume: bool,
+) -> Result<PhaseAverage> {
+    let fresh = PhaseAverage::new(spec, &run.layout, run.motion.start, run.job.period());
+    let path = dir.join(STATE);
+    if !(resume && path.exists()) {
+        return Ok(fresh);
+    }
+    let text = std::fs::read_to_string(&path).with_context(|| path.display().to_string())?;
+    let kept: PhaseAverage =
+        serde_json::from_str(&text).with_context(|| path.display().to_string())?;
+    if kept.phases != fresh.phases
+        || kept.xs != fresh.xs
+        || kept.zs != fresh.zs
+        || kept.start != fresh.start
+        || kept.period != fresh.period
+    {
+        bail!(
+            "{}: the phase average was started on another grid or with other phases than \
+             [radiation.phase_average] now gives; restore the case's phase_average, or \
+             remove the job's folder to run it again",
+            path.display()
+        );
+    }
+    Ok(kept)
+}
+
+/// Takes a sample if the step from `t0` to `t1` crossed a phase instant inside the
+/// steady window, and saves the sums; says whether it did.
+pub fn sample(
+    pa: &mut PhaseAverage,
+    sim: &Simulation,
+    t0: f64,
+    t1: f64,
+    steady: (f64, f64),
+    dir: &Path,
+) -> Result<bool> {
+    if t1 < steady.0 || t1 > steady.1 {
+        return Ok(false);
+    }
+    let Some(phase) = pa.phase_crossed(t0, t1) else {
+        return Ok(false);
+    };
+    let velocities = sim
+        .snapshot()
+        .velocities_at(&sim.constants.kernel, &pa.points());
+    pa.add(phase, t1, &velocities);
+    let path = dir.join(STATE);
+    std::fs::write(&path, serde_json::to_string(pa)?)
+        .with_context(|| path.display().to_string())?;
+    Ok(true)
+}
+
+/// One row of `phase_average.csv`.
+#[derive(serde::Serialize)]
+struct Row {
+    phase: usize,
+    /// ω(t − t_s) in degrees.
+    phase_deg: f64,
+    x: f64,
+    z: f64,
+    u: Option<f64>,
+    w: Option<f64>,
+    vorticity: Option<f64>,
+    samples: u32,
+}
+
+/// Writes `phase_average.csv` (every phase and node: mean u, w and the vorticity, empty
+/// where the node was not in the fluid) and a vorticity map per phase, all on one
+/// colour scale (the 99th percentile of |ω| over the phases, so a few noisy nodes do
+/// not wash the maps out).
+pub fn write_outputs(pa: &PhaseAverage, layout: &TankLayout, dir: &Path) -> Result<()> {
+    let path = dir.join("phase_average.csv");
+    let mut w = csv::Writer::from_path(&path).with_context(|| path.display().to_string())?;
+    let nx = pa.xs.len();
+    // per phase: the mean (u, w) and the vorticity at every node
+    type Field = (Vec<Option<(f64, f64)>>, Vec<Option<f64>>);
+    let fields: Vec<Field> = (0..pa.phases)
+        .map(|k| (pa.mean(k), pa.vorticity(k)))
+        .collect();
+    for (k, (mean, vort)) in fields.iter().enumerate() {
+        for (i, (m, v)) in mean.iter().zip(vort).enumerate() {
+            w.serialize(Row {
+                phase: k,
+                phase_deg: 360.0 * k as f64 / pa.phases as f64,
+                x: pa.xs[i % nx],
+                z: pa.zs[i / nx],
+                u: m.map(|m| m.0),
+                w: m.map(|m| m.1),
+                vorticity: *v,
+                samples: pa.samples[k],
+            })?;
+        }
+    }
+    w.flush()?;
+    let mut all: Vec<f64> = fields
+        .iter()
+        .flat_map(|(_, v)| v.iter().flatten().map(|x| x.abs()))
+        .collect();
+    if all.is_empty() {
+        return Ok(());
+    }
+    all.sort_by(f64::total_cmp);
+    let scale = all[((all.len() - 1) as f64 * 0.99) as usize].max(1e-12);
+    let maps = dir.join("phase_average");
+    std::fs::create_dir_all(&maps)?;
+    for (k, (_, vort)) in fields.iter().enumerate() {
+        write_field(
+            &maps.join(format!("vorticity_{k}.png")),
+            &FieldMap {
+                title: format!(
+                    "vorticity at phase {:.0}° ({} periods), ±{scale:.3} 1/s",
+                    360.0 * k as f64 / pa.phases as f64,
+                    pa.samples[k]
+                ),
+                xs: pa.xs.clone(),
+                zs: pa.zs.clone(),
+                values: vort.clone(),
+                scale,
+                outline: section_outline(layout),
+            },
+        )?;
+    }
+    Ok(())
+}
+
+/// The half section at rest, from the mirror plane: a box with its bilge rounded to
+/// the layout's radius, or a circle.
+fn section_outline(l: &TankLayout) -> Vec<(f64, f64)> {
+    let (half, keel, deck) = (l.hull_hi[0], l.hull_lo[2], l.hull_hi[2]);
+    let arc = |cx: f64, cz: f64, r: f64, from: f64, to: f64| -> Vec<(f64, f64)> {
+        (0..=24)
+            .map(|i| {
+                let a = from + (to - from) * i as f64 / 24.0;
+                (cx + r * a.cos(), cz + r * a.sin())
+            })
+            .collect()
+    };
+    use std::f64::consts::FRAC_PI_2;
+    match l.section {
+        SectionShape::Circle => {
+            let mut p = vec![(0.0, keel + half)];
+            p.extend(arc(0.0, keel + half, half, -FRAC_PI_2, FRAC_PI_2));
+            p
+        }
+        SectionShape::Box => {
+            let r = l.bilge_radius.min(half);
+            let mut p = vec![(0.0, deck), (0.0, keel)];
+            p.extend(arc(half - r, keel + r, r, -FRAC_PI_2, 0.0));
+            p.push((half, deck));
+            p
+        }
+    }
+}
