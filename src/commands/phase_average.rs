@@ -1,7 +1,8 @@
 //! The phase-averaged flow of a section run (`[radiation.phase_average]`): the sums are
 //! kept in `phase_average.json` as the run goes, so a resumed run goes on with them,
-//! and at the end of the run `phase_average.csv` and one vorticity map per phase
-//! (`phase_average/vorticity_<k>.png`) are written.
+//! and at the end of the run `phase_average.csv`, one vorticity map per phase
+//! (`phase_average/vorticity_<k>.png`) and, with 3 phases or more, maps of the
+//! vorticity's steady part and of its first harmonic's amplitude are written.
 
 use std::path::Path;
 
@@ -125,21 +126,41 @@ pub fn write_outputs(pa: &PhaseAverage, layout: &TankLayout, dir: &Path) -> Resu
     let scale = all[((all.len() - 1) as f64 * 0.99) as usize].max(1e-12);
     let maps = dir.join("phase_average");
     std::fs::create_dir_all(&maps)?;
-    for (k, (_, vort)) in fields.iter().enumerate() {
+    let map = |name: String, title: String, values: Vec<Option<f64>>| {
         write_field(
-            &maps.join(format!("vorticity_{k}.png")),
+            &maps.join(name),
             &FieldMap {
-                title: format!(
-                    "vorticity at phase {:.0}° ({} periods), ±{scale:.3} 1/s",
-                    360.0 * k as f64 / pa.phases as f64,
-                    pa.samples[k]
-                ),
+                title,
                 xs: pa.xs.clone(),
                 zs: pa.zs.clone(),
-                values: vort.clone(),
+                values,
                 scale,
                 outline: section_outline(layout),
             },
+        )
+    };
+    for (k, (_, vort)) in fields.iter().enumerate() {
+        map(
+            format!("vorticity_{k}.png"),
+            format!(
+                "vorticity at phase {:.0}° ({} periods), ±{scale:.3} 1/s",
+                360.0 * k as f64 / pa.phases as f64,
+                pa.samples[k]
+            ),
+            vort.clone(),
+        )?;
+    }
+    // what stays and what oscillates, on the same scale
+    if let Some(parts) = pa.vorticity_harmonics() {
+        map(
+            "vorticity_steady.png".into(),
+            format!("vorticity, mean over the phases, ±{scale:.3} 1/s"),
+            parts.steady,
+        )?;
+        map(
+            "vorticity_first_harmonic.png".into(),
+            format!("vorticity, first harmonic's amplitude, 0-{scale:.3} 1/s"),
+            parts.first_harmonic,
         )?;
     }
     Ok(())

@@ -827,6 +827,14 @@ fn reanalyse_job(rc: &RadiationCase, job: &Job, out: &Path) -> Result<JobReport>
         scheme: old.scheme,
         hull: old.hull,
     };
+    // the phase average's files again from its sums, if the job kept one
+    let dir = job_dir(out, job);
+    if let Some(spec) = &rc.spec.phase_average
+        && dir.join(super::phase_average::STATE).exists()
+    {
+        let pa = super::phase_average::start(spec, &run, &dir, true)?;
+        super::phase_average::write_outputs(&pa, &run.layout, &dir)?;
+    }
     analyse_job(rc, &run, out, sim, rest.as_ref())
 }
 

@@ -63,6 +63,16 @@ impl PhaseAverageSpec {
     }
 }
 
+/// The vorticity of a phase average split over the phases, per grid node (`None`
+/// where a phase has no vorticity there).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VorticityParts {
+    /// The mean over the phases.
+    pub steady: Vec<Option<f64>>,
+    /// The amplitude of the first harmonic in the phase.
+    pub first_harmonic: Vec<Option<f64>>,
+}
+
 /// The sums of the phase average as a run goes, kept between resumed runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PhaseAverage {
@@ -200,6 +210,40 @@ impl PhaseAverage {
             })
             .collect()
     }
+
+    /// The vorticity's part that is the same at every phase (a mean circulation, steady
+    /// streaming) and the amplitude of its first harmonic in the phase (what oscillates
+    /// with the motion, such as vortices shed and swept back at a bilge), at the nodes
+    /// with a vorticity at every phase; `None` with fewer than 3 phases, which do not
+    /// resolve the first harmonic.
+    pub fn vorticity_harmonics(&self) -> Option<VorticityParts> {
+        if self.phases < 3 {
+            return None;
+        }
+        let fields: Vec<Vec<Option<f64>>> = (0..self.phases).map(|k| self.vorticity(k)).collect();
+        let n = self.xs.len() * self.zs.len();
+        let nf = self.phases as f64;
+        let (steady, first): (Vec<_>, Vec<_>) = (0..n)
+            .map(|i| {
+                let v: Option<Vec<f64>> = fields.iter().map(|f| f[i]).collect();
+                let Some(v) = v else {
+                    return (None, None);
+                };
+                let mean = v.iter().sum::<f64>() / nf;
+                let (mut c, mut s) = (0.0, 0.0);
+                for (k, x) in v.iter().enumerate() {
+                    let a = std::f64::consts::TAU * k as f64 / nf;
+                    c += x * a.cos();
+                    s += x * a.sin();
+                }
+                (Some(mean), Some(2.0 / nf * c.hypot(s)))
+            })
+            .unzip();
+        Some(VorticityParts {
+            steady,
+            first_harmonic: first,
+        })
+    }
 }
 
 #[cfg(test)]
@@ -264,6 +308,49 @@ mod tests {
         }
         let e = spec.validate(false).unwrap_err().to_string();
         assert!(e.contains("radiation.section_layers"), "{e}");
+    }
+
+    /// A rotation whose rate is Ω₀ + Ω₁ cos(φ − 0.3) over 4 phases: the steady part of
+    /// the vorticity is 2Ω₀ and its first harmonic 2Ω₁; 2 phases give no harmonics.
+    #[test]
+    fn the_vorticity_splits_into_its_steady_part_and_its_first_harmonic() {
+        let l = layout();
+        let spec = PhaseAverageSpec {
+            phases: 4,
+            cell: Some(0.2),
+            margin: Some(1.0),
+        };
+        let mut pa = PhaseAverage::new(&spec, &l, 0.0, 1.0);
+        let points = pa.points();
+        let (s0, s1) = (0.15, 0.4);
+        for k in 0..4 {
+            let spin = s0 + s1 * (std::f64::consts::TAU * k as f64 / 4.0 - 0.3).cos();
+            let v: Vec<Option<[f64; 3]>> = points
+                .iter()
+                .map(|p| (p[2] < l.depth).then(|| [spin * p[2], 0.0, -spin * p[0]]))
+                .collect();
+            pa.add(k, 0.25 * k as f64, &v);
+        }
+        let parts = pa.vorticity_harmonics().unwrap();
+        let both: Vec<(f64, f64)> = parts
+            .steady
+            .iter()
+            .zip(&parts.first_harmonic)
+            .filter_map(|(a, b)| Some(((*a)?, (*b)?)))
+            .collect();
+        assert!(both.len() > 20, "{} nodes", both.len());
+        for (a, b) in both {
+            assert!(
+                (a - 2.0 * s0).abs() < 1e-9 && (b - 2.0 * s1).abs() < 1e-9,
+                "{a} {b}"
+            );
+        }
+        let two = PhaseAverageSpec { phases: 2, ..spec };
+        assert!(
+            PhaseAverage::new(&two, &l, 0.0, 1.0)
+                .vorticity_harmonics()
+                .is_none()
+        );
     }
 
     /// A vortex that turns each phase's way plus particle noise: the average over the
