@@ -174,6 +174,13 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
         );
     assert!(text.contains("[radiation.phase_average]"));
     std::fs::write(&case, text).unwrap();
+    let s = ok(&common::bin().arg("check").arg(&case).output().unwrap());
+    assert!(
+        s.contains(
+            "phase average: 8 phases, 24 × 29 nodes 0.1250 m apart, about 2 samples a phase"
+        ),
+        "{s}"
+    );
     let out = dir.join("out");
     ok(&common::bin()
         .args(["sweep", "--quiet"])
@@ -278,11 +285,15 @@ fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
 }
 
 /// The phase average of a heaving section's job in `dir` (8 phases): a vorticity map
-/// per phase, and under the keel's middle the water moves with the hull, w ≈ ω q_a
+/// per phase and of its steady part and first harmonic, and under the keel's middle the water moves with the hull, w ≈ ω q_a
 /// cos φ (`peak` = ω q_a), up at phase 0 and down at phase 4, at rest at 2 and 6.
 fn phase_average_follows_the_motion(dir: &std::path::Path, peak: f64) {
-    for k in 0..8 {
-        let map = dir.join(format!("phase_average/vorticity_{k}.png"));
+    let maps = (0..8).map(|k| format!("vorticity_{k}.png")).chain([
+        "vorticity_steady.png".into(),
+        "vorticity_first_harmonic.png".into(),
+    ]);
+    for name in maps {
+        let map = dir.join("phase_average").join(name);
         assert!(
             std::fs::metadata(&map).is_ok_and(|m| m.len() > 1000),
             "{}",

@@ -1646,6 +1646,18 @@ pub fn check(case: &Case) -> Result<()> {
                 ));
             }
         }
+        if let Some(spec) = &rc.spec.phase_average {
+            let pa =
+                coupling::phase_average::PhaseAverage::new(spec, l, run.motion.start, job.period());
+            println!(
+                "  phase average: {} phases, {} × {} nodes {:.4} m apart, about {:.0} samples a phase over the steady window",
+                pa.phases,
+                pa.xs.len(),
+                pa.zs.len(),
+                pa.xs.get(1).map_or(0.0, |x| x - pa.xs[0]),
+                ((run.steady.1 - run.steady.0) / job.period()).floor()
+            );
+        }
         if (l.draft - rc.hull.draft).abs() > 1e-9 {
             println!(
                 "  note: the draft {} m is rounded to {} m on the particle lattice",
