@@ -1446,7 +1446,7 @@ fn describe_reference(r: &crate::case::LoadedReference) -> String {
         ((n, jobs), has_record) => format!(
             "; {n} of {jobs} jobs have the depth its rows name at their frequency (depth column){}",
             if has_record {
-                format!(", the others that of its record line{depth}")
+                ", the others the radiation.depth of its record line".to_string()
             } else {
                 ", it has no rows at the others' frequencies".to_string()
             }
