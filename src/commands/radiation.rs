@@ -30,8 +30,9 @@ impl SavedDriver for ForcedMotion {}
 pub struct WaveReading {
     /// Distance from the hull face in wavelengths.
     pub wavelengths: f64,
-    /// Radiated wave amplitude over motion amplitude, ζ/η.
-    pub amplitude_ratio: f64,
+    /// Radiated wave amplitude over motion amplitude, ζ/η; `None` where the gauge found
+    /// no free surface over the steady window (a probe beyond the tank's water).
+    pub amplitude_ratio: Option<f64>,
     /// For a 2-D section in deep water, the damping the radiated energy implies,
     /// b = ρ g² (ζ/η)² / ω³ per metre (waves to both sides).
     pub damping_from_waves: Option<f64>,
@@ -859,15 +860,17 @@ fn wave_readings(
                 .filter(|(_, e)| e.is_finite())
                 .map(|(a, b)| (*a, *b))
                 .unzip();
-            let ratio =
-                harmonic_amplitude(&tt, &ee, omega, t0, t1).unwrap_or(f64::NAN) / run.job.amplitude;
+            let ratio = harmonic_amplitude(&tt, &ee, omega, t0, t1)
+                .map(|a| a / run.job.amplitude)
+                .filter(|r| r.is_finite());
             WaveReading {
                 wavelengths: d,
                 amplitude_ratio: ratio,
-                damping_from_waves: rc
-                    .spec
-                    .section_layers
-                    .map(|_| rc.density * g * g * ratio * ratio / omega.powi(3)),
+                damping_from_waves: ratio.and_then(|r| {
+                    rc.spec
+                        .section_layers
+                        .map(|_| rc.density * g * g * r * r / omega.powi(3))
+                }),
             }
         })
         .collect())
@@ -931,14 +934,17 @@ fn print_report(r: &JobReport) {
         }
     }
     for w in &r.waves {
-        match w.damping_from_waves {
-            Some(b) => println!(
-                "  wave probe at {} λ: ζ/η = {:.4}, damping from radiated energy {b:.5e}",
-                w.wavelengths, w.amplitude_ratio
+        match (w.amplitude_ratio, w.damping_from_waves) {
+            (Some(ratio), Some(b)) => println!(
+                "  wave probe at {} λ: ζ/η = {ratio:.4}, damping from radiated energy {b:.5e}",
+                w.wavelengths
             ),
-            None => println!(
-                "  wave probe at {} λ: ζ/η = {:.4}",
-                w.wavelengths, w.amplitude_ratio
+            (Some(ratio), None) => {
+                println!("  wave probe at {} λ: ζ/η = {ratio:.4}", w.wavelengths)
+            }
+            (None, _) => println!(
+                "  wave probe at {} λ: no free surface found over the steady window",
+                w.wavelengths
             ),
         }
     }
@@ -1643,6 +1649,16 @@ pub fn check(case: &Case) -> Result<()> {
             } else {
                 problems.push(format!(
                     "{near_field}; enlarge radiation.tank.wave_zone, or set accept_short_tank = true in this frequency's [[radiation.overrides]] to run it knowingly"
+                ));
+            }
+        }
+        for (i, &d) in rc.spec.wave_probes.iter().enumerate() {
+            if d * l.wavelength > l.wave_zone + 1e-9 {
+                problems.push(format!(
+                    "{}: wave probe radiation.wave_probes[{i}] = {d} λ ({:.2} m from the hull's side) lies beyond the wave zone ({:.2} m), in the damping zone or out of the water; bring it inside the wave zone",
+                    job.folder(),
+                    d * l.wavelength,
+                    l.wave_zone
                 ));
             }
         }

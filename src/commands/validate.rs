@@ -246,7 +246,7 @@ pub fn heave_rectangle(
             omega_prime: wp,
             added_mass: c.added_mass * sa,
             damping: c.damping * sb,
-            wave_ratio: wave.map_or(f64::NAN, |w| w.amplitude_ratio),
+            wave_ratio: wave.and_then(|w| w.amplitude_ratio).unwrap_or(f64::NAN),
             damping_from_waves: wave
                 .and_then(|w| w.damping_from_waves)
                 .map_or(f64::NAN, |b| b * sb),
