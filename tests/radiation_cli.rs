@@ -961,3 +961,98 @@ fn a_short_tank_is_refused_unless_the_frequency_accepts_it() {
         "{e}"
     );
 }
+
+/// A sweep in a knowingly short tank: with 0.3 λ of wave zone and of damping zone (3 m
+/// each on the lattice) the reflections are back at the hull after about 2.4 periods,
+/// inside a window of 1.5-3 periods. Without `accept_short_tank` the case is refused;
+/// with it the sweep runs, says which jobs ran past the reflections, and marks their
+/// rows. A wave probe beyond the wave zone is refused by `check`.
+#[test]
+fn a_sweep_in_an_accepted_short_tank_marks_its_coefficients() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
+    let short = common::with_plain_dbc(&text)
+        .split("[reference]")
+        .next()
+        .unwrap()
+        .replace(
+            "periods = 8\n",
+            "periods = 3\nramp_periods = 1.0\ntransient_periods = 0.5\n",
+        )
+        .replace("wave_zone_wavelengths = 2.0", "wave_zone_wavelengths = 0.3")
+        .replace(
+            "damping_zone_wavelengths = 1.0",
+            "damping_zone_wavelengths = 0.3",
+        )
+        .replace("wave_probes = [0.5, 1.0]", "wave_probes = [0.2]");
+    for changed in [
+        "periods = 3\n",
+        "wave_zone_wavelengths = 0.3",
+        "damping_zone_wavelengths = 0.3",
+        "wave_probes = [0.2]",
+    ] {
+        assert!(short.contains(changed), "{changed} not set in\n{short}");
+    }
+    let dir = common::temp_dir("rad", "short-sweep");
+    let refused = dir.join("refused.toml");
+    std::fs::write(&refused, &short).unwrap();
+    let e = common::refused(common::bin().arg("check").arg(&refused), "short tank");
+    assert!(
+        e.contains("heave-w2.5057: the steady window")
+            && e.contains("set accept_short_tank = true"),
+        "{e}"
+    );
+    let accepted = short.replace(
+        "[radiation.tank]",
+        "[[radiation.overrides]]\nomega = 2.5057\naccept_short_tank = true\n\n[radiation.tank]",
+    );
+    // a probe a wavelength out lies beyond this tank's 0.3 λ of wave zone
+    let far = dir.join("far-probe.toml");
+    std::fs::write(
+        &far,
+        accepted.replace("wave_probes = [0.2]", "wave_probes = [0.2, 1.0]"),
+    )
+    .unwrap();
+    let e = common::refused(common::bin().arg("check").arg(&far), "far probe");
+    assert!(
+        e.contains("radiation.wave_probes[1] = 1 λ (9.79 m from the hull's side) lies beyond the wave zone (3.00 m)")
+            && !e.contains("wave_probes[0]"),
+        "{e}"
+    );
+    let case = dir.join("accepted.toml");
+    std::fs::write(&case, &accepted).unwrap();
+    let out = dir.join("out");
+    let o = common::bin()
+        .args(["sweep", "--quiet"])
+        .arg(&case)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    ok(&o);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("1 of 1 jobs were analysed past the return of waves reflected")
+            && err.contains("heave-w2.5057"),
+        "{err}"
+    );
+    let csv = std::fs::read_to_string(out.join("coefficients.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert!(
+        lines.next().unwrap().ends_with(",past_reflections"),
+        "{csv}"
+    );
+    assert!(lines.next().unwrap().ends_with(",true"), "{csv}");
+    let report: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("heave-w2.5057/result.json")).unwrap(),
+    )
+    .unwrap();
+    let window = &report["result"]["window"];
+    let period = 2.0 * std::f64::consts::PI / 2.5057;
+    // the window runs to the run's end, past the reflections' return at 2.4 periods
+    assert!(
+        report["result"]["past_reflections"] == true && window[1].as_f64().unwrap() > 2.45 * period,
+        "{report}"
+    );
+    assert!(out.join("plots/A_heave_heave.png").exists());
+}
