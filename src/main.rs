@@ -371,6 +371,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             run,
         } => {
             let (case, out) = prepare_run(&case, &run, &backend)?;
+            commands::radiation::refuse_inconsistent(&case, Some((&mode, omega)))?;
             if rest {
                 commands::radiation::run_rest(&case, &mode, omega, &out, run.quiet)?;
             } else {
@@ -400,6 +401,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             if case.is_none() {
                 builtin::attach_reference(&mut loaded, &out)?;
             }
+            commands::radiation::refuse_inconsistent(&loaded, None)?;
             commands::radiation::sweep(&loaded, case.as_deref(), &out, jobs, reanalyse, quiet)?;
         }
         Command::Couple { case, run } => {

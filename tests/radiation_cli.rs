@@ -673,6 +673,44 @@ fn a_reference_for_another_hull_is_refused_before_the_sweep() {
             && e.contains("(radiation.amplitude)"),
         "{e}"
     );
+    // and sweep and run refuse what check lists, before simulating anything
+    let amplitude = dir.join("amplitude.toml");
+    std::fs::write(
+        &amplitude,
+        edit(&absolute(&bilge), "amplitude = 0.1", "amplitude = 1.5"),
+    )
+    .unwrap();
+    let out = dir.join("amplitude-out");
+    for args in [
+        vec!["sweep", "--quiet"],
+        vec!["run", "--quiet", "--mode", "heave", "--omega", "2.5057"],
+        vec![
+            "run", "--quiet", "--rest", "--mode", "heave", "--omega", "2.5057",
+        ],
+    ] {
+        let e = common::refused(
+            common::bin()
+                .args(&args)
+                .arg(&amplitude)
+                .arg("--out")
+                .arg(&out),
+            "too large an amplitude",
+        );
+        assert!(
+            e.contains("the case is inconsistent")
+                && e.contains("heave-w2.5057: amplitude 1.5")
+                && e.contains("(radiation.amplitude)"),
+            "{args:?}: {e}"
+        );
+        // run names one job, so only that job's problem
+        assert_eq!(
+            args[0] == "run",
+            !e.contains("heave-w1.8793"),
+            "{args:?}: {e}"
+        );
+    }
+    let written = std::fs::read_dir(&out).map(|d| d.count()).unwrap_or(0);
+    assert_eq!(written, 0, "written into {}", out.display());
     // the case's own table passes, and check says what it compared
     let own = dir.join("own.toml");
     std::fs::write(&own, absolute(&bilge)).unwrap();

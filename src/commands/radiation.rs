@@ -1328,8 +1328,134 @@ fn plot_coefficients(out: &Path, rows: &[Coefficient], reference: &[Coefficient]
     Ok(())
 }
 
-/// `hydroelastic check <case>`: the derived parameters of every job, and the case's
-/// inconsistencies as errors.
+/// What makes one job of a case inconsistent (the problems `check` lists, and `sweep`
+/// and `run` refuse), and what a job that accepts a short tank is warned of.
+fn job_consistency(
+    rc: &RadiationCase,
+    job: &Job,
+    run: &RadiationRun,
+) -> (Vec<String>, Vec<String>) {
+    let l = &run.layout;
+    let (mut problems, mut warnings) = (Vec::new(), Vec::new());
+    let max_disp = rc
+        .modes
+        .iter()
+        .find(|m| m.name == job.mode)
+        .map(|m| {
+            (0..=100)
+                .map(|i| m.w(m.length * i as f64 / 100.0).abs())
+                .fold(0.0, f64::max)
+        })
+        .unwrap_or(1.0)
+        * job.amplitude;
+    // the room the motion has: freeboard and draft, or for a submerged circle the
+    // water over its top
+    let submerged = rc.hull.is_submerged();
+    let room = if submerged {
+        rc.hull.draft - rc.hull.breadth
+    } else {
+        (rc.hull.depth - rc.hull.draft).min(rc.hull.draft)
+    };
+    if max_disp >= room {
+        problems.push(format!(
+            "{}: amplitude {} gives {:.3} m of displacement, more than the {} ({:.3} m) (radiation.amplitude)",
+            job.folder(),
+            job.amplitude,
+            max_disp,
+            if submerged {
+                "water over the submerged section's top"
+            } else {
+                "freeboard or draft"
+            },
+            room
+        ));
+    }
+    if run.steady.1 - run.steady.0 < job.period() {
+        problems.push(format!(
+            "{}: the {} window {:.1}–{:.1} s is shorter than a period ({:.1} s): {}",
+            job.folder(),
+            if job.accept_short_tank { "analysis" } else { "steady" },
+            run.steady.0,
+            run.steady.1,
+            job.period(),
+            if job.accept_short_tank {
+                "run longer (the override's duration) or shorten its ramp (ramp_periods)"
+                    .to_string()
+            } else {
+                format!(
+                    "reflections return at {:.1} s; enlarge radiation.tank.wave_zone or shorten the ramp",
+                    run.reflection_time
+                )
+            }
+        ));
+    } else if job.accept_short_tank && run.steady.1 > run.reflection_time {
+        warnings.push(format!(
+            "{}: the analysis window {:.1}–{:.1} s runs past the return of waves reflected from the far walls ({:.1} s), as the override's accept_short_tank allows; its coefficients are marked past_reflections",
+            job.folder(),
+            run.steady.0,
+            run.steady.1,
+            run.reflection_time
+        ));
+    }
+    if l.damping_zone > 0.0 && l.wave_zone < 0.5 * l.wavelength {
+        let near_field = format!(
+            "{}: the wave zone ({:.1} m) is under half a wavelength ({:.1} m): the damping zone reaches into the near field of the hull",
+            job.folder(),
+            l.wave_zone,
+            l.wavelength
+        );
+        if job.accept_short_tank {
+            warnings.push(format!(
+                "{near_field} (accepted by the override's accept_short_tank)"
+            ));
+        } else {
+            problems.push(format!(
+                "{near_field}; enlarge radiation.tank.wave_zone, or set accept_short_tank = true in this frequency's [[radiation.overrides]] to run it knowingly"
+            ));
+        }
+    }
+    // (the wave zone is snapped to the lattice, so a probe at its nominal end may lie
+    // up to a spacing beyond it, where the damping has barely begun)
+    for (i, &d) in rc.spec.wave_probes.iter().enumerate() {
+        if d * l.wavelength > l.wave_zone + l.dx {
+            problems.push(format!(
+                "{}: wave probe radiation.wave_probes[{i}] = {d} λ ({:.2} m from the hull's side) lies beyond the wave zone ({:.2} m) by more than a particle spacing, in the damping zone or out of the water; bring it inside the wave zone",
+                job.folder(),
+                d * l.wavelength,
+                l.wave_zone
+            ));
+        }
+    }
+    (problems, warnings)
+}
+
+/// Refuses a case `check` would call inconsistent, before `sweep` or `run` simulates
+/// anything: the jobs' problems (all of them, or the one job `only` names) and a
+/// reference table that does not belong to the case.
+pub fn refuse_inconsistent(case: &Case, only: Option<(&str, f64)>) -> Result<()> {
+    let rc = RadiationCase::from_case(case)?;
+    let mut problems = Vec::new();
+    for job in rc.jobs() {
+        if only.is_some_and(|(m, w)| m != job.mode || (w - job.omega).abs() > 1e-9) {
+            continue;
+        }
+        problems.extend(job_consistency(&rc, &job, &rc.run_for(&job)?).0);
+    }
+    if let Some(r) = &case.reference
+        && let Err(e) = r.load(case, &wamit_modes_of(&rc), rc.density, &job_depths(&rc))
+    {
+        problems.push(format!("{e:#}"));
+    }
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        bail!(
+            "the case is inconsistent (`hydroelastic check` prints its jobs):\n  {}",
+            problems.join("\n  ")
+        )
+    }
+}
+
 /// What `check` estimates for one run: speed of sound, time step, steps, memory and
 /// run time on this project's 2-core machine.
 pub(crate) struct RunEstimate {
@@ -1513,6 +1639,8 @@ fn describe_coarse_draft(draft: f64, dx: f64) -> Option<String> {
     })
 }
 
+/// `hydroelastic check <case>`: the derived parameters of every job, and the case's
+/// inconsistencies as errors.
 pub fn check(case: &Case) -> Result<()> {
     let rc = RadiationCase::from_case(case)?;
     if let Some(d) = &case.description {
@@ -1577,90 +1705,10 @@ pub fn check(case: &Case) -> Result<()> {
             mem / 1e6,
             secs / 3600.0
         );
-        let max_disp = rc
-            .modes
-            .iter()
-            .find(|m| m.name == job.mode)
-            .map(|m| {
-                (0..=100)
-                    .map(|i| m.w(m.length * i as f64 / 100.0).abs())
-                    .fold(0.0, f64::max)
-            })
-            .unwrap_or(1.0)
-            * job.amplitude;
-        // the room the motion has: freeboard and draft, or for a submerged circle the
-        // water over its top
-        let submerged = rc.hull.is_submerged();
-        let room = if submerged {
-            rc.hull.draft - rc.hull.breadth
-        } else {
-            (rc.hull.depth - rc.hull.draft).min(rc.hull.draft)
-        };
-        if max_disp >= room {
-            problems.push(format!(
-                "{}: amplitude {} gives {:.3} m of displacement, more than the {} ({:.3} m) (radiation.amplitude)",
-                job.folder(),
-                job.amplitude,
-                max_disp,
-                if submerged {
-                    "water over the submerged section's top"
-                } else {
-                    "freeboard or draft"
-                },
-                room
-            ));
-        }
-        if run.steady.1 - run.steady.0 < job.period() {
-            problems.push(format!(
-                "{}: the {} window {:.1}–{:.1} s is shorter than a period ({:.1} s): {}",
-                job.folder(),
-                if job.accept_short_tank { "analysis" } else { "steady" },
-                run.steady.0,
-                run.steady.1,
-                job.period(),
-                if job.accept_short_tank {
-                    "run longer (the override's duration) or shorten its ramp (ramp_periods)"
-                        .to_string()
-                } else {
-                    format!(
-                        "reflections return at {:.1} s; enlarge radiation.tank.wave_zone or shorten the ramp",
-                        run.reflection_time
-                    )
-                }
-            ));
-        } else if job.accept_short_tank && run.steady.1 > run.reflection_time {
-            println!(
-                "  warning: {}: the analysis window {:.1}–{:.1} s runs past the return of waves reflected from the far walls ({:.1} s), as the override's accept_short_tank allows; its coefficients are marked past_reflections",
-                job.folder(),
-                run.steady.0,
-                run.steady.1,
-                run.reflection_time
-            );
-        }
-        if l.damping_zone > 0.0 && l.wave_zone < 0.5 * l.wavelength {
-            let near_field = format!(
-                "{}: the wave zone ({:.1} m) is under half a wavelength ({:.1} m): the damping zone reaches into the near field of the hull",
-                job.folder(),
-                l.wave_zone,
-                l.wavelength
-            );
-            if job.accept_short_tank {
-                println!("  warning: {near_field} (accepted by the override's accept_short_tank)");
-            } else {
-                problems.push(format!(
-                    "{near_field}; enlarge radiation.tank.wave_zone, or set accept_short_tank = true in this frequency's [[radiation.overrides]] to run it knowingly"
-                ));
-            }
-        }
-        for (i, &d) in rc.spec.wave_probes.iter().enumerate() {
-            if d * l.wavelength > l.wave_zone + 1e-9 {
-                problems.push(format!(
-                    "{}: wave probe radiation.wave_probes[{i}] = {d} λ ({:.2} m from the hull's side) lies beyond the wave zone ({:.2} m), in the damping zone or out of the water; bring it inside the wave zone",
-                    job.folder(),
-                    d * l.wavelength,
-                    l.wave_zone
-                ));
-            }
+        let (job_problems, warnings) = job_consistency(&rc, &job, &run);
+        problems.extend(job_problems);
+        for w in warnings {
+            println!("  warning: {w}");
         }
         if let Some(spec) = &rc.spec.phase_average {
             let pa =
