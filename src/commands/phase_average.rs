@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use coupling::phase_average::{PhaseAverage, PhaseAverageSpec};
+use coupling::phase_average::{PhaseAverage, PhaseAverageSpec, VorticityParts};
 use coupling::{RadiationRun, SectionShape, TankLayout};
 use fluid_sph::Simulation;
 
@@ -98,7 +98,11 @@ pub fn write_outputs(pa: &PhaseAverage, layout: &TankLayout, dir: &Path) -> Resu
     // per phase: the mean (u, w) and the vorticity at every node
     type Field = (Vec<Option<(f64, f64)>>, Vec<Option<f64>>);
     let fields: Vec<Field> = (0..pa.phases)
-        .map(|k| (pa.mean(k), pa.vorticity(k)))
+        .map(|k| {
+            let mean = pa.mean(k);
+            let vorticity = pa.vorticity_of(&mean);
+            (mean, vorticity)
+        })
         .collect();
     for (k, (mean, vort)) in fields.iter().enumerate() {
         for (i, (m, v)) in mean.iter().zip(vort).enumerate() {
@@ -151,7 +155,8 @@ pub fn write_outputs(pa: &PhaseAverage, layout: &TankLayout, dir: &Path) -> Resu
         )?;
     }
     // what stays and what oscillates, on the same scale
-    if let Some(parts) = pa.vorticity_harmonics() {
+    let by_phase: Vec<Vec<Option<f64>>> = fields.iter().map(|(_, v)| v.clone()).collect();
+    if let Some(parts) = VorticityParts::of(&by_phase) {
         map(
             "vorticity_steady.png".into(),
             format!("vorticity, mean over the phases, ±{scale:.3} 1/s"),

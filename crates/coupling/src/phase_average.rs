@@ -73,6 +73,41 @@ pub struct VorticityParts {
     pub first_harmonic: Vec<Option<f64>>,
 }
 
+impl VorticityParts {
+    /// Splits the vorticity of every phase, in order ([`PhaseAverage::vorticity`]), into
+    /// its part that is the same at every phase (a mean circulation, steady streaming)
+    /// and the amplitude of its first harmonic in the phase (what oscillates with the
+    /// motion, such as vortices shed and swept back at a bilge), at the nodes with a
+    /// vorticity at every phase; `None` with fewer than 3 phases, which do not resolve
+    /// the first harmonic.
+    pub fn of(phases: &[Vec<Option<f64>>]) -> Option<Self> {
+        if phases.len() < 3 {
+            return None;
+        }
+        let nf = phases.len() as f64;
+        let (steady, first_harmonic) = (0..phases[0].len())
+            .map(|i| {
+                let v: Option<Vec<f64>> = phases.iter().map(|f| f[i]).collect();
+                let Some(v) = v else {
+                    return (None, None);
+                };
+                let mean = v.iter().sum::<f64>() / nf;
+                let (mut c, mut s) = (0.0, 0.0);
+                for (k, x) in v.iter().enumerate() {
+                    let a = std::f64::consts::TAU * k as f64 / nf;
+                    c += x * a.cos();
+                    s += x * a.sin();
+                }
+                (Some(mean), Some(2.0 / nf * c.hypot(s)))
+            })
+            .unzip();
+        Some(Self {
+            steady,
+            first_harmonic,
+        })
+    }
+}
+
 /// The sums of the phase average as a run goes, kept between resumed runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PhaseAverage {
@@ -193,7 +228,11 @@ impl PhaseAverage {
     /// The vorticity ω_y = ∂u/∂z − ∂w/∂x of `phase`'s mean flow by central differences,
     /// at the nodes whose four neighbours have a mean.
     pub fn vorticity(&self, phase: usize) -> Vec<Option<f64>> {
-        let mean = self.mean(phase);
+        self.vorticity_of(&self.mean(phase))
+    }
+
+    /// The vorticity of a mean flow on this grid ([`Self::mean`] of a phase).
+    pub fn vorticity_of(&self, mean: &[Option<(f64, f64)>]) -> Vec<Option<f64>> {
         let (nx, nz) = (self.xs.len(), self.zs.len());
         let at = |ix: usize, iz: usize| mean[iz * nx + ix];
         (0..nz)
@@ -209,40 +248,6 @@ impl PhaseAverage {
                 Some(du_dz - dw_dx)
             })
             .collect()
-    }
-
-    /// The vorticity's part that is the same at every phase (a mean circulation, steady
-    /// streaming) and the amplitude of its first harmonic in the phase (what oscillates
-    /// with the motion, such as vortices shed and swept back at a bilge), at the nodes
-    /// with a vorticity at every phase; `None` with fewer than 3 phases, which do not
-    /// resolve the first harmonic.
-    pub fn vorticity_harmonics(&self) -> Option<VorticityParts> {
-        if self.phases < 3 {
-            return None;
-        }
-        let fields: Vec<Vec<Option<f64>>> = (0..self.phases).map(|k| self.vorticity(k)).collect();
-        let n = self.xs.len() * self.zs.len();
-        let nf = self.phases as f64;
-        let (steady, first): (Vec<_>, Vec<_>) = (0..n)
-            .map(|i| {
-                let v: Option<Vec<f64>> = fields.iter().map(|f| f[i]).collect();
-                let Some(v) = v else {
-                    return (None, None);
-                };
-                let mean = v.iter().sum::<f64>() / nf;
-                let (mut c, mut s) = (0.0, 0.0);
-                for (k, x) in v.iter().enumerate() {
-                    let a = std::f64::consts::TAU * k as f64 / nf;
-                    c += x * a.cos();
-                    s += x * a.sin();
-                }
-                (Some(mean), Some(2.0 / nf * c.hypot(s)))
-            })
-            .unzip();
-        Some(VorticityParts {
-            steady,
-            first_harmonic: first,
-        })
     }
 }
 
@@ -331,7 +336,10 @@ mod tests {
                 .collect();
             pa.add(k, 0.25 * k as f64, &v);
         }
-        let parts = pa.vorticity_harmonics().unwrap();
+        let vorticity = |pa: &PhaseAverage| -> Vec<Vec<Option<f64>>> {
+            (0..pa.phases).map(|k| pa.vorticity(k)).collect()
+        };
+        let parts = VorticityParts::of(&vorticity(&pa)).unwrap();
         let both: Vec<(f64, f64)> = parts
             .steady
             .iter()
@@ -346,11 +354,7 @@ mod tests {
             );
         }
         let two = PhaseAverageSpec { phases: 2, ..spec };
-        assert!(
-            PhaseAverage::new(&two, &l, 0.0, 1.0)
-                .vorticity_harmonics()
-                .is_none()
-        );
+        assert!(VorticityParts::of(&vorticity(&PhaseAverage::new(&two, &l, 0.0, 1.0))).is_none());
     }
 
     /// A vortex that turns each phase's way plus particle noise: the average over the
