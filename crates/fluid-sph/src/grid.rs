@@ -65,13 +65,17 @@ impl Grid {
         })
     }
 
-    /// Integer cell coordinates of a point inside the covered box.
+    /// Integer cell coordinates of a point inside the covered box; points outside are
+    /// clamped to the edge cells.
     #[inline]
     pub fn cell_of(&self, p: [f64; 3]) -> [u32; 3] {
         let mut c = [0u32; 3];
         for a in 0..3 {
-            let k = ((p[a] - self.origin[a]) / self.cell).floor();
-            c[a] = (k.max(0.0) as usize).min(self.dims[a] - 1) as u32;
+            // `as usize` truncates and saturates: floor for the non-negative, 0 for the
+            // negative and NaN, as max(floor(x), 0) gives, without a call to libm's
+            // floor (the baseline x86-64 target has no rounding instruction)
+            let k = ((p[a] - self.origin[a]) / self.cell) as usize;
+            c[a] = k.min(self.dims[a] - 1) as u32;
         }
         c
     }
@@ -96,5 +100,47 @@ impl Grid {
     /// Number of keys.
     pub fn keys(&self) -> usize {
         self.dims[0] * self.dims[1] * self.dims[2] * 2
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Grid;
+
+    /// The truncating cell index equals max(floor(x), 0) clamped to the grid, for
+    /// points inside, on cell faces, just below the origin, far outside and NaN.
+    #[test]
+    fn cell_of_is_the_clamped_floor() {
+        let g = Grid::covering([-1.0, 0.0, 2.0], [3.0, 1.0, 5.0], 0.5, 2).unwrap();
+        let floor_cell = |p: [f64; 3]| -> [u32; 3] {
+            let mut c = [0u32; 3];
+            for a in 0..3 {
+                let k = ((p[a] - g.origin[a]) / g.cell).floor();
+                c[a] = (k.max(0.0) as usize).min(g.dims[a] - 1) as u32;
+            }
+            c
+        };
+        let values = [
+            -7.0,
+            -1.1,
+            -1.0 - 1e-12,
+            -1.0,
+            -0.75,
+            0.0,
+            0.25,
+            0.3,
+            2.99,
+            3.0,
+            40.0,
+        ];
+        for &x in &values {
+            for &y in &values {
+                for &z in &[1.9, 2.0, 2.6, 4.999, 5.0, 9.0, f64::NAN] {
+                    let p = [x, y, z];
+                    assert_eq!(g.cell_of(p), floor_cell(p), "{p:?}");
+                }
+            }
+        }
+        assert_eq!(g.cell_of([-0.75, 0.3, 2.6]), [1, 1, 2]);
     }
 }

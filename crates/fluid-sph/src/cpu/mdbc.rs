@@ -19,6 +19,7 @@
 
 use rayon::prelude::*;
 
+use crate::cpu::pairs::{Simd, simd};
 use crate::cpu::view::View;
 use crate::kernel::Wendland;
 use crate::particles::{Kind, Particles};
@@ -50,8 +51,256 @@ fn solve4(mut a: [[f64; 4]; 4], mut b: [f64; 4], tol: f64) -> Option<[f64; 4]> {
     Some(x)
 }
 
+/// Lanes of the ghost-node sums: one AVX-512 register of f64.
+const LANES: usize = 8;
+
+/// The sums of the ghost node's 4×4 system, lane by lane: Σ V W, Σ V W d, Σ V F d,
+/// Σ V F d⊗d (symmetric: xx, xy, xz, yy, yz, zz), Σ m W, Σ m F d, where F d = ∇_g W in
+/// units of 1/h.
+struct GhostSums {
+    vw: [f64; LANES],
+    vwd: [[f64; LANES]; 3],
+    vfd: [[f64; LANES]; 3],
+    vfdd: [[f64; LANES]; 6],
+    mw: [f64; LANES],
+    mfd: [[f64; LANES]; 3],
+}
+
+impl GhostSums {
+    fn new() -> Self {
+        Self {
+            vw: [0.0; LANES],
+            vwd: [[0.0; LANES]; 3],
+            vfd: [[0.0; LANES]; 3],
+            vfdd: [[0.0; LANES]; 6],
+            mw: [0.0; LANES],
+            mfd: [[0.0; LANES]; 3],
+        }
+    }
+
+    /// The system's matrix and right-hand side, the lanes summed.
+    fn system(&self) -> ([[f64; 4]; 4], [f64; 4]) {
+        let s = |a: &[f64; LANES]| a.iter().sum::<f64>();
+        let (vwd, vfd, mfd) = (
+            self.vwd.each_ref().map(s),
+            self.vfd.each_ref().map(s),
+            self.mfd.each_ref().map(s),
+        );
+        let vfdd = self.vfdd.each_ref().map(s);
+        (
+            [
+                [s(&self.vw), vwd[0], vwd[1], vwd[2]],
+                [vfd[0], vfdd[0], vfdd[1], vfdd[2]],
+                [vfd[1], vfdd[1], vfdd[3], vfdd[4]],
+                [vfd[2], vfdd[2], vfdd[4], vfdd[5]],
+            ],
+            [s(&self.mw), mfd[0], mfd[1], mfd[2]],
+        )
+    }
+}
+
+/// One chunk of `LANES` fluid sources of a stencil row, as the view holds them: cell x
+/// index and offsets in the cell, volume and mass.
+struct GhostChunk {
+    cx: [f32; LANES],
+    ox: [f32; LANES],
+    oy: [f32; LANES],
+    oz: [f32; LANES],
+    vol: [f32; LANES],
+    mass: [f32; LANES],
+}
+
+/// Where the ghost node lies: its cell's x index, its offsets in its cell, the row's
+/// whole-cell offsets in y and z, and the kernel.
+struct GhostNode {
+    gcx: f64,
+    go0: f64,
+    by: f64,
+    bz: f64,
+    side: f64,
+    inv_h: f64,
+    kernel: Wendland,
+}
+
+/// Adds one chunk to the sums, branch-free: a source at q ≥ 2 (the padding included)
+/// is taken at q = 2, where W and its gradient vanish, and adds exactly nothing.
+#[inline(always)]
+fn ghost_lanes(g: &GhostNode, c: &GhostChunk, acc: &mut GhostSums) {
+    let mut d = [[0.0f64; LANES]; 3];
+    let mut q2 = [0.0f64; LANES];
+    let mut near = 0u32;
+    for l in 0..LANES {
+        // d = x_j − g in units of h
+        d[0][l] = ((c.cx[l] as f64 - g.gcx) * g.side + c.ox[l] as f64 - g.go0) * g.inv_h;
+        d[1][l] = (c.oy[l] as f64 + g.by) * g.inv_h;
+        d[2][l] = (c.oz[l] as f64 + g.bz) * g.inv_h;
+        q2[l] = d[0][l] * d[0][l] + d[1][l] * d[1][l] + d[2][l] * d[2][l];
+        near |= (q2[l] < 4.0) as u32;
+    }
+    // most chunks of a stencil row hold no source within the support: skip them
+    if near == 0 {
+        return;
+    }
+    for l in 0..LANES {
+        // q clamped to 2 gives exactly zero; ∇_g W = (g − x_j) (1/r) dW/dr =
+        // −d h (1/r) dW/dr, which is d f in units of 1/h
+        let (w, f) = g.kernel.w_and_scaled_gradient(q2[l].sqrt().min(2.0));
+        let (vol, m) = (c.vol[l] as f64, c.mass[l] as f64);
+        let (a, b) = (vol * w, vol * f);
+        acc.vw[l] += a;
+        acc.mw[l] += m * w;
+        for k in 0..3 {
+            acc.vwd[k][l] += a * d[k][l];
+            acc.vfd[k][l] += b * d[k][l];
+            acc.mfd[k][l] += m * f * d[k][l];
+        }
+        acc.vfdd[0][l] += b * d[0][l] * d[0][l];
+        acc.vfdd[1][l] += b * d[0][l] * d[1][l];
+        acc.vfdd[2][l] += b * d[0][l] * d[2][l];
+        acc.vfdd[3][l] += b * d[1][l] * d[1][l];
+        acc.vfdd[4][l] += b * d[1][l] * d[2][l];
+        acc.vfdd[5][l] += b * d[2][l] * d[2][l];
+    }
+}
+
+/// The sums over one stencil row of fluid sources, `LANES` at a time; the last chunk
+/// is padded with sources far away in x, of zero mass and volume.
+#[inline(always)]
+fn ghost_row(view: &View, range: std::ops::Range<usize>, g: &GhostNode, acc: &mut GhostSums) {
+    let mut j = range.start;
+    let end = range.end;
+    macro_rules! arr {
+        ($v:expr) => {
+            *<&[f32; LANES]>::try_from(&$v[j..j + LANES]).expect("chunk of LANES")
+        };
+    }
+    while j + LANES <= end {
+        let chunk = GhostChunk {
+            cx: arr!(view.cx),
+            ox: arr!(view.ox),
+            oy: arr!(view.oy),
+            oz: arr!(view.oz),
+            vol: arr!(view.vol),
+            mass: arr!(view.mass),
+        };
+        ghost_lanes(g, &chunk, acc);
+        j += LANES;
+    }
+    if j < end {
+        let mut chunk = GhostChunk {
+            cx: [-1.0e6; LANES],
+            ox: [0.0; LANES],
+            oy: [0.0; LANES],
+            oz: [0.0; LANES],
+            vol: [0.0; LANES],
+            mass: [0.0; LANES],
+        };
+        for (l, i) in (j..end).enumerate() {
+            chunk.cx[l] = view.cx[i];
+            chunk.ox[l] = view.ox[i];
+            chunk.oy[l] = view.oy[i];
+            chunk.oz[l] = view.oz[i];
+            chunk.vol[l] = view.vol[i];
+            chunk.mass[l] = view.mass[i];
+        }
+        ghost_lanes(g, &chunk, acc);
+    }
+}
+
+/// The density of boundary particle `i` from the fluid round its ghost node, or NaN
+/// when it has none.
+#[inline(always)]
+fn ghost_density(view: &View, parts: &Particles, kernel: &Wendland, rho0: f64, i: usize) -> f64 {
+    let off = parts.ghost[i];
+    if parts.kind[i] == Kind::Fluid || off == [0.0; 3] {
+        return f64::NAN;
+    }
+    let grid = view.grid.expect("view built");
+    let h = kernel.h;
+    let side = grid.cell;
+    let x = parts.pos[i];
+    let g = [x[0] + off[0], x[1] + off[1], x[2] + off[2]];
+    let cell = grid.cell_of(g);
+    let corner = grid.corner(cell);
+    // the ghost's offsets in its cell; a source in the stencil row (dy, dz) lies in
+    // the cell dy, dz away, so its offset from the ghost is its own offset plus
+    // whole cells, all in units of h (q = |d| directly, no division per pair)
+    let go = [g[0] - corner[0], g[1] - corner[1], g[2] - corner[2]];
+    let r = grid.radius as i32;
+    let mut acc = GhostSums::new();
+    for dz in -r..=r {
+        for dy in -r..=r {
+            let node = GhostNode {
+                gcx: cell[0] as f64,
+                go0: go[0],
+                by: dy as f64 * side - go[1],
+                bz: dz as f64 * side - go[2],
+                side,
+                inv_h: 1.0 / h,
+                kernel: *kernel,
+            };
+            ghost_row(view, view.row(cell, dy, dz, false), &node, &mut acc);
+        }
+    }
+    let (a, b) = acc.system();
+    if a[0][0] < 0.05 {
+        return rho0;
+    }
+    match solve4(a, b, 1e-3) {
+        // ∇ρ is per unit d/h: (x_k − g)·∇ρ = −(off/h)·∇ρ
+        Some(s) => s[0] - (off[0] * s[1] + off[1] * s[2] + off[2] * s[3]) / h,
+        None => b[0] / a[0][0],
+    }
+}
+
+/// Densities of `out.len()` boundary particles from `first` on (NaN for those without
+/// ghost nodes and for fluid particles).
+#[inline(always)]
+fn ghost_chunk_impl(
+    view: &View,
+    parts: &Particles,
+    kernel: &Wendland,
+    rho0: f64,
+    first: usize,
+    out: &mut [f64],
+) {
+    for (o, rho) in out.iter_mut().enumerate() {
+        *rho = ghost_density(view, parts, kernel, rho0, first + o);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
+unsafe fn ghost_chunk_avx512(
+    view: &View,
+    parts: &Particles,
+    kernel: &Wendland,
+    rho0: f64,
+    first: usize,
+    out: &mut [f64],
+) {
+    ghost_chunk_impl(view, parts, kernel, rho0, first, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn ghost_chunk_avx2(
+    view: &View,
+    parts: &Particles,
+    kernel: &Wendland,
+    rho0: f64,
+    first: usize,
+    out: &mut [f64],
+) {
+    ghost_chunk_impl(view, parts, kernel, rho0, first, out)
+}
+
+/// Particles per parallel task of the ghost-node sums.
+const GHOST_CHUNK: usize = 64;
+
 /// Densities of the boundary particles that have ghost nodes, by master index (NaN for
-/// the others), from the fluid in `view`.
+/// the others), from the fluid in `view`. The sums over each stencil row run `LANES`
+/// sources at a time, compiled for the instruction set the pair loop uses.
 pub fn ghost_densities(
     view: &View,
     parts: &Particles,
@@ -59,84 +308,26 @@ pub fn ghost_densities(
     rho0: f64,
     out: &mut Vec<f64>,
 ) {
-    let grid = view.grid.expect("view built");
-    let h = kernel.h;
-    let inv_h = 1.0 / h;
-    let side = grid.cell;
     out.clear();
     out.resize(parts.len(), f64::NAN);
-    out.par_iter_mut().enumerate().for_each(|(i, rho)| {
-        let off = parts.ghost[i];
-        if parts.kind[i] == Kind::Fluid || off == [0.0; 3] {
-            return;
-        }
-        let x = parts.pos[i];
-        let g = [x[0] + off[0], x[1] + off[1], x[2] + off[2]];
-        let cell = grid.cell_of(g);
-        let corner = grid.corner(cell);
-        // the ghost's offsets in its cell; a source in the stencil row (dy, dz) lies in
-        // the cell dy, dz away, so its offset from the ghost is its own offset plus
-        // whole cells, all in units of h (q = |d| directly, no division per pair)
-        let go = [g[0] - corner[0], g[1] - corner[1], g[2] - corner[2]];
-        let gcx = cell[0] as f64;
-        let r = grid.radius as i32;
-        // Σ V W, Σ V W d, Σ V F d, Σ V F d⊗d (symmetric: xx, xy, xz, yy, yz, zz),
-        // Σ m W, Σ m F d, where F d = ∇_g W in units of 1/h
-        let (mut vw, mut vwd, mut vfd, mut vfdd) = (0.0f64, [0.0f64; 3], [0.0f64; 3], [0.0f64; 6]);
-        let (mut mw, mut mfd) = (0.0f64, [0.0f64; 3]);
-        for dz in -r..=r {
-            for dy in -r..=r {
-                let by = dy as f64 * side - go[1];
-                let bz = dz as f64 * side - go[2];
-                for j in view.row(cell, dy, dz, false) {
-                    // d = x_j − g in units of h
-                    let d = [
-                        ((view.cx[j] as f64 - gcx) * side + view.ox[j] as f64 - go[0]) * inv_h,
-                        (view.oy[j] as f64 + by) * inv_h,
-                        (view.oz[j] as f64 + bz) * inv_h,
-                    ];
-                    let q2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                    if q2 >= 4.0 {
-                        continue;
-                    }
-                    // ∇_g W = (g − x_j) (1/r) dW/dr = −d h (1/r) dW/dr, which is d f
-                    // in units of 1/h
-                    let (w, f) = kernel.w_and_scaled_gradient(q2.sqrt());
-                    let (vol, m) = (view.vol[j] as f64, view.mass[j] as f64);
-                    let (a, b) = (vol * w, vol * f);
-                    vw += a;
-                    mw += m * w;
-                    for c in 0..3 {
-                        vwd[c] += a * d[c];
-                        vfd[c] += b * d[c];
-                        mfd[c] += m * f * d[c];
-                    }
-                    vfdd[0] += b * d[0] * d[0];
-                    vfdd[1] += b * d[0] * d[1];
-                    vfdd[2] += b * d[0] * d[2];
-                    vfdd[3] += b * d[1] * d[1];
-                    vfdd[4] += b * d[1] * d[2];
-                    vfdd[5] += b * d[2] * d[2];
+    out.par_chunks_mut(GHOST_CHUNK)
+        .enumerate()
+        .for_each(|(c, slot)| {
+            let first = c * GHOST_CHUNK;
+            #[cfg(target_arch = "x86_64")]
+            match simd() {
+                // SAFETY: simd() found AVX-512F/VL (and so AVX2 and FMA) on this CPU.
+                Simd::Avx512 => {
+                    return unsafe { ghost_chunk_avx512(view, parts, kernel, rho0, first, slot) };
                 }
+                // SAFETY: simd() found AVX2 and FMA on this CPU.
+                Simd::Avx2 => {
+                    return unsafe { ghost_chunk_avx2(view, parts, kernel, rho0, first, slot) };
+                }
+                Simd::Baseline => {}
             }
-        }
-        let a = [
-            [vw, vwd[0], vwd[1], vwd[2]],
-            [vfd[0], vfdd[0], vfdd[1], vfdd[2]],
-            [vfd[1], vfdd[1], vfdd[3], vfdd[4]],
-            [vfd[2], vfdd[2], vfdd[4], vfdd[5]],
-        ];
-        let b = [mw, mfd[0], mfd[1], mfd[2]];
-        if a[0][0] < 0.05 {
-            *rho = rho0;
-            return;
-        }
-        *rho = match solve4(a, b, 1e-3) {
-            // ∇ρ is per unit d/h: (x_k − g)·∇ρ = −(off/h)·∇ρ
-            Some(s) => s[0] - (off[0] * s[1] + off[1] * s[2] + off[2] * s[3]) / h,
-            None => b[0] / a[0][0],
-        };
-    });
+            ghost_chunk_impl(view, parts, kernel, rho0, first, slot)
+        });
 }
 
 #[cfg(test)]

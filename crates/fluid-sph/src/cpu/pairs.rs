@@ -428,7 +428,7 @@ unsafe fn chunk_avx2(
 
 /// Instruction sets the pair loop can be compiled for at run time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Simd {
+pub(crate) enum Simd {
     Avx512,
     Avx2,
     Baseline,
@@ -436,8 +436,9 @@ enum Simd {
 
 /// The instruction set the pair loop runs with on this CPU: AVX-512 where present
 /// (unless `HYDROELASTIC_NO_AVX512` is set), else AVX2 with FMA, else the portable loop.
-/// One decision, made once per process and shared by the dispatch and by the report.
-fn simd() -> Simd {
+/// One decision, made once per process and shared by the dispatches (the pair loop's
+/// and mDBC's) and by the report.
+pub(crate) fn simd() -> Simd {
     static LEVEL: std::sync::OnceLock<Simd> = std::sync::OnceLock::new();
     *LEVEL.get_or_init(detect_simd)
 }
