@@ -20,6 +20,7 @@ fn couple(case: &std::path::Path, out: &std::path::Path) -> Output {
 
 #[test]
 fn in_vacuum_every_mode_oscillates_at_its_dry_frequency() {
+    let _slot = common::solver_slot();
     let out = common::temp_dir("cpl", "vacuum");
     let case = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/barge-vacuum.toml");
     let o = couple(&case, &out);
@@ -171,6 +172,7 @@ fn check_prints_a_coupled_case_and_refuses_a_body_that_would_not_float_at_its_dr
 /// measurably worse.
 #[test]
 fn the_barge_s_wet_2vb_frequency_matches_its_forced_run() {
+    let _slot = common::solver_slot();
     let out = common::temp_dir("cpl", "wet-2vb");
     let o = common::bin()
         .args([
@@ -254,6 +256,7 @@ fn the_barge_s_wet_2vb_frequency_matches_its_forced_run() {
 /// adapter is a failure; without it the test says it was skipped.
 #[test]
 fn a_coupled_heave_decay_on_the_gpu_follows_the_cpu_run() {
+    let _slot = common::solver_slot();
     if let Err(e) = fluid_sph::gpu::GpuContext::new() {
         if std::env::var_os("HYDROELASTIC_REQUIRE_GPU").is_some() {
             panic!("HYDROELASTIC_REQUIRE_GPU is set but there is no adapter: {e}");

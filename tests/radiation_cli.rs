@@ -21,6 +21,7 @@ fn ok(o: &Output) -> String {
 
 #[test]
 fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
+    let _slot = common::solver_slot();
     let out = common::temp_dir("rad", "default");
     ok(&common::bin()
         .args(["sweep", "--quiet", "--out"])
@@ -127,6 +128,7 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
 /// only that (refused where the case does not ask for it) and does not repeat it.
 #[test]
 fn a_sweep_with_a_rest_run_subtracts_the_body_at_rest() {
+    let _slot = common::solver_slot();
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
     // (its reference table is read relative to the case file); plain DBC at h = 1.3 dx
@@ -1007,6 +1009,7 @@ fn a_short_tank_is_refused_unless_the_frequency_accepts_it() {
 /// rows. A wave probe beyond the wave zone is refused by `check`.
 #[test]
 fn a_sweep_in_an_accepted_short_tank_marks_its_coefficients() {
+    let _slot = common::solver_slot();
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
     let short = common::with_plain_dbc(&text)

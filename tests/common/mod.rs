@@ -56,3 +56,14 @@ pub fn with_shipped_reference(text: &str) -> String {
     let cases = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases");
     text.replace(from, &format!("csv = \"{}/reference/", cases.display()))
 }
+
+/// Held by a test while it runs the solver: one simulation at a time in a test binary.
+/// The solver spreads every step over all cores in many short parallel loops; two
+/// solver processes side by side on CI's 2 cores wait on each other's descheduled
+/// threads at every loop's end (the radiation tests took 418 s side by side against
+/// 331 s one after another). Tests that only check or refuse inputs do not take it.
+/// A panic in a test that held it does not block the others.
+pub fn solver_slot() -> std::sync::MutexGuard<'static, ()> {
+    static SLOT: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    SLOT.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
