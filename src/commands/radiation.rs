@@ -1495,8 +1495,9 @@ pub(crate) fn three_d_particle_steps_per_second(h_coefficient: f64) -> f64 {
 /// third of a 3-D tank's: every particle of a slab one spacing wide has its periodic
 /// images within the kernel's reach (up to 8 at h = 2 dx) as extra neighbour sources.
 /// Measured: the heave-decay section at dx = T/8 with mDBC at h = 2 dx 1.9-2.5e5 before
-/// the mDBC interpolation was sped up (1.28 × on the default case since), the T/10 run
-/// with DBC at 1.3 dx about 3e5.
+/// the mDBC interpolation was sped up (1.28 ×, then 1.47 × more with its sums in lanes,
+/// on the default case, one thread), the T/10 run with DBC at 1.3 dx about 3e5. Not
+/// re-measured since: for mDBC slabs the estimate is now on the slow side.
 pub(crate) const SLAB_PARTICLE_STEPS_PER_SECOND: f64 = 2.5e5;
 
 /// The cost of particle shifting (`fluid.shifting`) as a factor on a run's time: the
