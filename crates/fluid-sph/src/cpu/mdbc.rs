@@ -207,16 +207,26 @@ fn ghost_row(view: &View, range: std::ops::Range<usize>, g: &GhostNode, acc: &mu
     }
 }
 
+/// What the ghost-node pass reads: the view of the fluid, the particles whose ghost
+/// nodes it serves, the kernel and ρ₀.
+struct GhostInputs<'a> {
+    view: &'a View,
+    parts: &'a Particles,
+    kernel: Wendland,
+    rho0: f64,
+}
+
 /// The density of boundary particle `i` from the fluid round its ghost node, or NaN
 /// when it has none.
 #[inline(always)]
-fn ghost_density(view: &View, parts: &Particles, kernel: &Wendland, rho0: f64, i: usize) -> f64 {
+fn ghost_density(inp: &GhostInputs<'_>, i: usize) -> f64 {
+    let (view, parts) = (inp.view, inp.parts);
     let off = parts.ghost[i];
     if parts.kind[i] == Kind::Fluid || off == [0.0; 3] {
         return f64::NAN;
     }
     let grid = view.grid.expect("view built");
-    let h = kernel.h;
+    let h = inp.kernel.h;
     let side = grid.cell;
     let x = parts.pos[i];
     let g = [x[0] + off[0], x[1] + off[1], x[2] + off[2]];
@@ -227,24 +237,26 @@ fn ghost_density(view: &View, parts: &Particles, kernel: &Wendland, rho0: f64, i
     // whole cells, all in units of h (q = |d| directly, no division per pair)
     let go = [g[0] - corner[0], g[1] - corner[1], g[2] - corner[2]];
     let r = grid.radius as i32;
+    let mut node = GhostNode {
+        gcx: cell[0] as f64,
+        go0: go[0],
+        by: 0.0,
+        bz: 0.0,
+        side,
+        inv_h: 1.0 / h,
+        kernel: inp.kernel,
+    };
     let mut acc = GhostSums::new();
     for dz in -r..=r {
+        node.bz = dz as f64 * side - go[2];
         for dy in -r..=r {
-            let node = GhostNode {
-                gcx: cell[0] as f64,
-                go0: go[0],
-                by: dy as f64 * side - go[1],
-                bz: dz as f64 * side - go[2],
-                side,
-                inv_h: 1.0 / h,
-                kernel: *kernel,
-            };
+            node.by = dy as f64 * side - go[1];
             ghost_row(view, view.row(cell, dy, dz, false), &node, &mut acc);
         }
     }
     let (a, b) = acc.system();
     if a[0][0] < 0.05 {
-        return rho0;
+        return inp.rho0;
     }
     match solve4(a, b, 1e-3) {
         // ∇ρ is per unit d/h: (x_k − g)·∇ρ = −(off/h)·∇ρ
@@ -256,43 +268,22 @@ fn ghost_density(view: &View, parts: &Particles, kernel: &Wendland, rho0: f64, i
 /// Densities of `out.len()` boundary particles from `first` on (NaN for those without
 /// ghost nodes and for fluid particles).
 #[inline(always)]
-fn ghost_chunk_impl(
-    view: &View,
-    parts: &Particles,
-    kernel: &Wendland,
-    rho0: f64,
-    first: usize,
-    out: &mut [f64],
-) {
+fn ghost_chunk_impl(inp: &GhostInputs<'_>, first: usize, out: &mut [f64]) {
     for (o, rho) in out.iter_mut().enumerate() {
-        *rho = ghost_density(view, parts, kernel, rho0, first + o);
+        *rho = ghost_density(inp, first + o);
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
-unsafe fn ghost_chunk_avx512(
-    view: &View,
-    parts: &Particles,
-    kernel: &Wendland,
-    rho0: f64,
-    first: usize,
-    out: &mut [f64],
-) {
-    ghost_chunk_impl(view, parts, kernel, rho0, first, out)
+unsafe fn ghost_chunk_avx512(inp: &GhostInputs<'_>, first: usize, out: &mut [f64]) {
+    ghost_chunk_impl(inp, first, out)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn ghost_chunk_avx2(
-    view: &View,
-    parts: &Particles,
-    kernel: &Wendland,
-    rho0: f64,
-    first: usize,
-    out: &mut [f64],
-) {
-    ghost_chunk_impl(view, parts, kernel, rho0, first, out)
+unsafe fn ghost_chunk_avx2(inp: &GhostInputs<'_>, first: usize, out: &mut [f64]) {
+    ghost_chunk_impl(inp, first, out)
 }
 
 /// Particles per parallel task of the ghost-node sums.
@@ -310,6 +301,12 @@ pub fn ghost_densities(
 ) {
     out.clear();
     out.resize(parts.len(), f64::NAN);
+    let inp = GhostInputs {
+        view,
+        parts,
+        kernel: *kernel,
+        rho0,
+    };
     out.par_chunks_mut(GHOST_CHUNK)
         .enumerate()
         .for_each(|(c, slot)| {
@@ -317,16 +314,12 @@ pub fn ghost_densities(
             #[cfg(target_arch = "x86_64")]
             match simd() {
                 // SAFETY: simd() found AVX-512F/VL (and so AVX2 and FMA) on this CPU.
-                Simd::Avx512 => {
-                    return unsafe { ghost_chunk_avx512(view, parts, kernel, rho0, first, slot) };
-                }
+                Simd::Avx512 => return unsafe { ghost_chunk_avx512(&inp, first, slot) },
                 // SAFETY: simd() found AVX2 and FMA on this CPU.
-                Simd::Avx2 => {
-                    return unsafe { ghost_chunk_avx2(view, parts, kernel, rho0, first, slot) };
-                }
+                Simd::Avx2 => return unsafe { ghost_chunk_avx2(&inp, first, slot) },
                 Simd::Baseline => {}
             }
-            ghost_chunk_impl(view, parts, kernel, rho0, first, slot)
+            ghost_chunk_impl(&inp, first, slot)
         });
 }
 
