@@ -473,7 +473,7 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
 
 fn print_summary(r: &CoupledSummary) {
     println!(
-        "{:<8} {:>12} {:>12} {:>10} {:>10} {:>10} {:>8}",
+        "{:<8} {:>12} {:>12} {:>10} {:>10} {:>10} {:>16}",
         "mode", "m_r", "k_r", "ω_dry", "ω_meas", "T_meas", "log dec"
     );
     for m in &r.modes {
@@ -481,12 +481,12 @@ fn print_summary(r: &CoupledSummary) {
             Some(d) => (
                 format!("{:.5}", 2.0 * std::f64::consts::PI / d.period),
                 format!("{:.4}", d.period),
-                format!("{:.4}", d.log_decrement),
+                with_error(d.log_decrement, d.log_decrement_error),
             ),
             None => ("-".into(), "-".into(), "-".into()),
         };
         println!(
-            "{:<8} {:>12.4e} {:>12.4e} {:>10.5} {:>10} {:>10} {:>8}",
+            "{:<8} {:>12.4e} {:>12.4e} {:>10.5} {:>10} {:>10} {:>16}",
             m.name, m.mass, m.stiffness, m.dry_omega, w, tp, ld
         );
     }
@@ -494,6 +494,14 @@ fn print_summary(r: &CoupledSummary) {
         "energy: structural change {:.5e} J, work by fluid + gravity + forcing + stabilisation − damping {:.5e} J",
         r.energy_change, r.work_balance
     );
+}
+
+/// A decrement with its standard error when the decay analysis has one: "0.0434 ± 0.1124".
+pub(crate) fn with_error(value: f64, error: Option<f64>) -> String {
+    match error {
+        Some(e) => format!("{value:.4} ± {e:.4}"),
+        None => format!("{value:.4}"),
+    }
 }
 
 /// The decay analysis of a coupled record from the release on: the provisional mean

@@ -399,6 +399,8 @@ pub struct DecayCheck {
     pub period: f64,
     /// Logarithmic decrement of the free decay.
     pub log_decrement: f64,
+    /// Its standard error (None from three extremes).
+    pub log_decrement_error: Option<f64>,
     /// Extremes the decay analysis used.
     pub peaks: usize,
     /// Generalised (structural) mass m_r.
@@ -413,6 +415,8 @@ pub struct DecayCheck {
     pub added_mass: f64,
     /// B_rr of that run.
     pub damping: f64,
+    /// The spread of B_rr across that run's analysis windows.
+    pub damping_spread: f64,
 }
 
 impl DecayCheck {
@@ -441,6 +445,23 @@ impl DecayCheck {
             self.natural_period() / s,
             2.0 * std::f64::consts::PI * z / s,
         ))
+    }
+
+    /// The predicted decrement with B at the ends of its window spread, B ± spread
+    /// (B clamped at 0; None where the upper end predicts no oscillation).
+    pub fn predicted_decrement_range(&self) -> (f64, Option<f64>) {
+        let at = |damping: f64| {
+            DecayCheck {
+                damping,
+                ..self.clone()
+            }
+            .predicted()
+            .map(|p| p.1)
+        };
+        (
+            at((self.damping - self.damping_spread).max(0.0)).unwrap_or(f64::NAN),
+            at(self.damping + self.damping_spread),
+        )
     }
 
     /// Relative errors of the measured period and decrement against the prediction.
@@ -599,6 +620,7 @@ fn decay_against_forced(
     let check = DecayCheck {
         period: decay.period,
         log_decrement: decay.log_decrement,
+        log_decrement_error: decay.log_decrement_error,
         peaks: decay.peaks,
         mass: structural.mass,
         stiffness: structural.stiffness,
@@ -606,15 +628,24 @@ fn decay_against_forced(
         omega,
         added_mass: c.added_mass,
         damping: c.damping,
+        damping_spread: c.damping_spread,
     };
     let z = check.damping_ratio();
     println!(
-        "decay of {mode}: period {:.4} s (ω = {omega:.4} rad/s), log decrement {:.4} from {} extremes, mean {:+.4}",
-        check.period, check.log_decrement, check.peaks, decay.mean
+        "decay of {mode}: period {:.4} s (ω = {omega:.4} rad/s), log decrement {} from {} extremes, mean {:+.4}",
+        check.period,
+        crate::commands::coupled::with_error(check.log_decrement, check.log_decrement_error),
+        check.peaks,
+        decay.mean
     );
     println!(
-        "forced {mode} at ω = {omega:.4} rad/s, amplitude {amplitude:.3}: A = {:.4e}, B = {:.4e}; m = {:.4e}, k = {:.4e}, C = {:.4e}",
-        check.added_mass, check.damping, check.mass, check.stiffness, check.restoring
+        "forced {mode} at ω = {omega:.4} rad/s, amplitude {amplitude:.3}: A = {:.4e}, B = {:.4e} (window spread {:.3e}); m = {:.4e}, k = {:.4e}, C = {:.4e}",
+        check.added_mass,
+        check.damping,
+        check.damping_spread,
+        check.mass,
+        check.stiffness,
+        check.restoring
     );
     let without_c = if check.stiffness > 0.0 {
         format!(
@@ -653,6 +684,18 @@ fn decay_against_forced(
                 check.log_decrement,
                 dp,
                 100.0 * ed
+            );
+            let (low, high) = check.predicted_decrement_range();
+            println!(
+                "decrement: measured ± one standard error {}; predicted {dp:.4}, {low:.4} to {} with B ± its window spread",
+                check
+                    .log_decrement_error
+                    .map_or("not available (three extremes)".into(), |e| format!(
+                        "{:.4} to {:.4}",
+                        check.log_decrement - e,
+                        check.log_decrement + e
+                    )),
+                high.map_or("no oscillation".into(), |h| format!("{h:.4}"))
             );
             failures.extend(missed("period", et, criteria.period));
             if let Some(tol) = criteria.log_decrement {
@@ -793,6 +836,7 @@ mod tests {
         let check = DecayCheck {
             period: d.period,
             log_decrement: d.log_decrement,
+            log_decrement_error: d.log_decrement_error,
             peaks: d.peaks,
             mass: m,
             stiffness: 0.0,
@@ -800,9 +844,20 @@ mod tests {
             omega: 2.0 * std::f64::consts::PI / d.period,
             added_mass: a,
             damping: b,
+            damping_spread: 0.1 * b,
         };
         let (et, ed) = check.errors();
         assert!(et.abs() < 1e-3 && ed.abs() < 5e-3, "{et} {ed} {check:?}");
+        // the prediction with B ± 10 % brackets it, about ± 10 % (ζ ≈ 0.09)
+        let dp = check.predicted().unwrap().1;
+        let (low, high) = check.predicted_decrement_range();
+        let high = high.unwrap();
+        assert!(low < dp && dp < high, "{low} {dp} {high}");
+        assert!((high / dp - 1.1).abs() < 0.01 && (low / dp - 0.9).abs() < 0.01);
+        assert!(
+            check.log_decrement_error.is_some(),
+            "a long record has more than three extremes"
+        );
         // 30 % more damping in the prediction than in the decay is caught
         let heavier = DecayCheck {
             damping: 1.3 * b,

@@ -187,6 +187,11 @@ pub struct Decay {
     pub peaks: usize,
     /// The mean the oscillation decays to, fitted with the decrement.
     pub mean: f64,
+    /// One standard error of the decrement, from the scatter of the extremes about the
+    /// fitted line (None with three extremes, which the line fits exactly): a record
+    /// whose damping force is small beside the fluid's force noise shows it here.
+    #[serde(default)]
+    pub log_decrement_error: Option<f64>,
 }
 
 /// Analyses a free decay. A provisional mean, over the last `tail` seconds, cuts the
@@ -199,7 +204,9 @@ pub struct Decay {
 /// Successive extremes of a linear damped oscillation about a mean μ obey
 /// e_{k+1} − μ = −r (e_k − μ) with r = exp(−δ/2): a least-squares line through the
 /// pairs (e_k, e_{k+1}) gives r and μ together, so a record that ends before the
-/// motion has died out gives no bias through its tail mean. Needs three extremes.
+/// motion has died out gives no bias through its tail mean. Needs three extremes; from
+/// four on, the residuals of that line give the decrement's standard error
+/// (σ_δ = 2 σ_r / r, σ_r the slope's standard error).
 pub fn decay(t: &[f64], q: &[f64], tail: f64, floor: f64) -> Option<Decay> {
     let n = t.len();
     if n < 5 || q.len() != n {
@@ -280,13 +287,22 @@ pub fn decay(t: &[f64], q: &[f64], tail: f64, floor: f64) -> Option<Decay> {
     if r <= 0.0 {
         return None;
     }
-    let mean = (my - slope * mx) / (1.0 + r);
+    let intercept = my - slope * mx;
+    let mean = intercept / (1.0 + r);
+    let log_decrement_error = (pairs.len() > 2).then(|| {
+        let ssr: f64 = pairs
+            .iter()
+            .map(|(u, v)| (v - slope * u - intercept).powi(2))
+            .sum();
+        2.0 * (ssr / (m - 2.0) / sxx).sqrt() / r
+    });
     let k = extremes.len() - 1;
     Some(Decay {
         period: 2.0 * (extremes[k].0 - extremes[0].0) / k as f64,
         log_decrement: -2.0 * r.ln(),
         peaks: extremes.len(),
         mean,
+        log_decrement_error,
     })
 }
 
@@ -331,6 +347,8 @@ mod tests {
             d.mean
         );
         assert!((d.mean - mean).abs() < 1e-3);
+        let clean_error = d.log_decrement_error.expect("many extremes");
+        assert!(clean_error < 1e-3 * expect_delta, "{d:?}");
         // noise does not add peaks
         let noisy: Vec<f64> = q
             .iter()
@@ -349,6 +367,56 @@ mod tests {
         );
     }
 
+    /// A lightly damped decay (ζ = 2 %, as the barge's wet 2VB) with a disturbance at
+    /// frequencies unrelated to its own that moves its extremes by up to 10 % of the
+    /// first excursion: the decrement moves, and its standard error covers that. (A
+    /// disturbance near an odd multiple of the decay's frequency keeps its phase at
+    /// every extreme and biases the decrement without scatter: no analysis of extremes
+    /// sees it.)
+    #[test]
+    fn the_decrement_s_error_covers_what_a_disturbance_does_to_it() {
+        let (wd, zeta) = (3.3, 0.02);
+        let delta = 2.0 * std::f64::consts::PI * zeta / (1.0f64 - zeta * zeta).sqrt();
+        let wn = wd / (1.0f64 - zeta * zeta).sqrt();
+        let t: Vec<f64> = (0..12_000).map(|i| i as f64 * 1e-3).collect();
+        let clean = |t: f64| 0.03 * (-zeta * wn * t).exp() * (wd * t).sin();
+        let d0 = decay(
+            &t,
+            &t.iter().map(|&t| clean(t)).collect::<Vec<_>>(),
+            3.0,
+            0.05,
+        )
+        .expect("it oscillates");
+        for (amplitude, phase) in [
+            (3e-3, 0.0),
+            (3e-3, 1.3),
+            (1.5e-3, 2.1),
+            (3e-3, 4.0),
+            (3e-3, 5.5),
+        ] {
+            let q: Vec<f64> = t
+                .iter()
+                .map(|&t| {
+                    clean(t)
+                        + amplitude
+                            * ((1.73 * wd * t + phase).sin() + (2.41 * wd * t + 2.0 * phase).sin())
+                            / 2.0
+                })
+                .collect();
+            let d = decay(&t, &q, 3.0, 0.05).expect("it oscillates");
+            let error = d.log_decrement_error.expect("more than three extremes");
+            assert!(
+                (d.log_decrement - delta).abs() < 3.0 * error,
+                "{d:?} against δ = {delta}"
+            );
+            // and the error is not so wide as to say nothing
+            assert!(
+                error > 20.0 * d0.log_decrement_error.unwrap() && error < delta,
+                "{d:?}"
+            );
+        }
+    }
+
     /// A decay as damped as the box section's at dx = T/10 (δ = 2.2, successive
     /// extremes a third of each other): the fourth extreme lies under the 5 % floor, and
     /// the third is still counted, though the fourth is too small to close its lobe
@@ -365,6 +433,10 @@ mod tests {
             .collect();
         let d = decay(&t, &q, 2.0, 0.05).expect("three extremes");
         assert_eq!(d.peaks, 3, "{d:?}");
+        assert_eq!(
+            d.log_decrement_error, None,
+            "three extremes fit the line exactly"
+        );
         assert!((d.log_decrement / delta - 1.0).abs() < 1e-2, "{d:?}");
         assert!(
             (d.period / (2.0 * std::f64::consts::PI / wd) - 1.0).abs() < 1e-3,
