@@ -155,7 +155,7 @@ pub fn write_outputs(pa: &PhaseAverage, layout: &TankLayout, dir: &Path) -> Resu
         )?;
     }
     // what stays and what oscillates, on the same scale
-    let by_phase: Vec<Vec<Option<f64>>> = fields.iter().map(|(_, v)| v.clone()).collect();
+    let by_phase: Vec<&[Option<f64>]> = fields.iter().map(|(_, v)| v.as_slice()).collect();
     if let Some(parts) = VorticityParts::of(&by_phase) {
         map(
             "vorticity_steady.png".into(),

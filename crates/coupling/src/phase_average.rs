@@ -80,14 +80,14 @@ impl VorticityParts {
     /// motion, such as vortices shed and swept back at a bilge), at the nodes with a
     /// vorticity at every phase; `None` with fewer than 3 phases, which do not resolve
     /// the first harmonic.
-    pub fn of(phases: &[Vec<Option<f64>>]) -> Option<Self> {
+    pub fn of<P: AsRef<[Option<f64>]>>(phases: &[P]) -> Option<Self> {
         if phases.len() < 3 {
             return None;
         }
         let nf = phases.len() as f64;
-        let (steady, first_harmonic) = (0..phases[0].len())
+        let (steady, first_harmonic) = (0..phases[0].as_ref().len())
             .map(|i| {
-                let v: Option<Vec<f64>> = phases.iter().map(|f| f[i]).collect();
+                let v: Option<Vec<f64>> = phases.iter().map(|f| f.as_ref()[i]).collect();
                 let Some(v) = v else {
                     return (None, None);
                 };
