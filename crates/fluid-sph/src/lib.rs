@@ -36,7 +36,7 @@ pub use damping::DampingZone;
 pub use energy::{Dissipation, FluidEnergy};
 pub use ghosts::{Axis, DomainCondition};
 pub use particles::{Kind, Particles};
-pub use scheme::{BoundaryModel, Constants, DensityDiffusion, SchemeSpec};
+pub use scheme::{BoundaryModel, Constants, DensityDiffusion, SchemeSpec, Settling};
 pub use simulation::{Bounds, Setup, Simulation, StepInfo};
 
 /// Errors of the fluid solver.

@@ -81,6 +81,20 @@ fn d_cells() -> usize {
     1
 }
 
+/// Damped settling (`fluid.settling`): while t < `time`, every fluid particle's velocity
+/// is relaxed as v ← v·exp(−rate·dt) after each step, the dynamic relaxation of a
+/// lattice start. A still tank started from a lattice keeps ringing for seconds (the
+/// held barge's heave force ±4 % of its weight after 4 s, at 9 rad/s); a rate of a few
+/// 1/s takes that out before the body is released or moved.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Settling {
+    /// How long the damping lasts (s), from t = 0.
+    pub time: f64,
+    /// Relaxation rate σ (1/s).
+    pub rate: f64,
+}
+
 /// `[fluid]`: the scheme. Every key but `dx` has a default.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -148,6 +162,11 @@ pub struct SchemeSpec {
     /// Gravity ramped in over this time (s) as ½(sin(π(t/T − ½)) + 1) (Adami et al. 2012).
     #[serde(default)]
     pub gravity_ramp: Option<f64>,
+    /// Damped settling of the start: every fluid velocity relaxed towards rest over the
+    /// run's first seconds (`fluid.settling = { time, rate }`), so a tank that starts
+    /// from a lattice rings down before a body moves.
+    #[serde(default)]
+    pub settling: Option<Settling>,
     /// Density outside [low, high] × ρ₀ stops the run as unstable [0.7, 1.3]: fluid,
     /// wall and body particles alike (a boundary particle's density is its pressure on
     /// the fluid, and mDBC extrapolates it from the fluid, so a runaway shows there too).
@@ -211,6 +230,7 @@ impl SchemeSpec {
             cfl: d_cfl(),
             fixed_dt: None,
             gravity_ramp: None,
+            settling: None,
             density_band: d_band(),
             speed_limit: d_speed_limit(),
             boundary_density_floor: true,
@@ -264,6 +284,10 @@ impl SchemeSpec {
         }
         if let Some(t) = self.gravity_ramp {
             pos("gravity_ramp", t)?;
+        }
+        if let Some(st) = self.settling {
+            pos("settling.time", st.time)?;
+            pos("settling.rate", st.rate)?;
         }
         if !(self.delta.is_finite() && (0.0..=1.0).contains(&self.delta)) {
             return Err(SphError::invalid(

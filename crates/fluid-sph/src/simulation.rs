@@ -634,7 +634,7 @@ impl Simulation {
         self.shift_particles(dt);
         let kin1 = driver.full_step(t, dt, &forces_half);
         self.place_body(&kin1);
-        self.apply_damping(dt);
+        self.apply_damping(t, dt);
         self.apply_conditions();
         self.time = t + dt;
         self.step += 1;
@@ -745,8 +745,14 @@ impl Simulation {
             });
     }
 
-    fn apply_damping(&mut self, dt: f64) {
-        if self.damping.is_empty() {
+    /// Damping zones and the start's settling (see [`crate::Settling`]) over the step
+    /// that began at `t`.
+    fn apply_damping(&mut self, t: f64, dt: f64) {
+        let settling = match self.scheme.settling {
+            Some(s) if t < s.time => (-s.rate * dt).exp(),
+            _ => 1.0,
+        };
+        if self.damping.is_empty() && settling == 1.0 {
             return;
         }
         let zones = &self.damping;
@@ -758,7 +764,7 @@ impl Simulation {
             .enumerate()
             .filter(|(i, _)| kind[*i] == Kind::Fluid)
             .for_each(|(_, (v, p))| {
-                let f: f64 = zones.iter().map(|z| z.factor(p, dt)).product();
+                let f: f64 = settling * zones.iter().map(|z| z.factor(p, dt)).product::<f64>();
                 if f < 1.0 {
                     for c in v.iter_mut() {
                         *c *= f;

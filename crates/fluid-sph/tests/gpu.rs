@@ -399,7 +399,30 @@ fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
         end: db.column,
         strength: 20.0,
     });
-    whole_step_agrees(&slab, 150, "dam-break slab (periodic y), damping zone");
+    let plain = whole_step_agrees(&slab, 150, "dam-break slab (periodic y), damping zone");
+    // the start's settling, ending half-way through the run (strong enough to take a
+    // third off the speeds)
+    let mut settling = slab.clone();
+    let mut half = with_backend(&slab, Backend::Cpu);
+    half.advance(75, &mut AtRest(0)).unwrap();
+    settling.scheme.settling = Some(fluid_sph::Settling {
+        time: half.time(),
+        rate: 100.0,
+    });
+    let settled = whole_step_agrees(&settling, 150, "dam-break slab, settling for 75 steps");
+    let top = |s: &Simulation| {
+        s.particles()
+            .vel
+            .iter()
+            .map(|v| v[0].hypot(v[2]))
+            .fold(0.0, f64::max)
+    };
+    assert!(
+        top(&settled) < 0.8 * top(&plain),
+        "settling slowed the fluid: {} against {} m/s",
+        top(&settled),
+        top(&plain)
+    );
     // every fluid particle crossing the periodic boundary: a uniform 1 m/s along y
     // carries the fluid across the 7.3 mm slab within the run
     let mut drift = db.setup(db.scheme());

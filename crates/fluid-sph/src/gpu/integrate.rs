@@ -49,6 +49,8 @@ pub(crate) struct StepParams {
     pub zones: u32,
     pub ramp: f32,
     pub max_speed2: f32,
+    pub settle_time: f32,
+    pub settle_rate: f32,
 }
 
 /// The storage block `Clock` of the shader.
@@ -404,7 +406,7 @@ mod tests {
             b: Float, c0: Float, gamma: Float, dt_floor: Float, band_lo: Float,
             band_hi: Float, cell: Float, ext_x: Float, ext_y: Float, ext_z: Float,
             cell_y: Float, periodic_y: Uint, mirror: Uint, zones: Uint, ramp: Float,
-            max_speed2: Float,
+            max_speed2: Float, settle_time: Float, settle_rate: Float,
         ];
         super::super::check_block(SHADER, "StepParams", size_of::<StepParams>(), &step);
         let clock = crate::block_fields![Clock;

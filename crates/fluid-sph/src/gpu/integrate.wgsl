@@ -8,7 +8,8 @@
 //   ρ^{n+½} = ρ^n + ½dt Dρ^n (boundary particles: density only, floored at ρ₀ if asked);
 // - `correct`: v^{n+1} = v^n + dt a^{n+½}, r^{n+1} = r^{n+½} + ½dt v^{n+1},
 //   ρ^{n+1} = ρ^n + dt Dρ^{n+½};
-// - `boundaries`: damping zones (v ← v·exp(−σ ξ² dt), damping.rs), then reflection at
+// - `boundaries`: damping zones (v ← v·exp(−σ ξ² dt), damping.rs) and the start's
+//   settling (v ← v·exp(−σ dt) while t < its time, scheme.rs), then reflection at
 //   the symmetry planes (the periodic wrap happens in the next binning);
 // - `check`: non-finite values and density outside the band (every particle), fluid
 //   outside the domain or faster than the speed limit flag the step and the particle;
@@ -51,6 +52,9 @@ struct StepParams {
     ramp: f32,
     // the square of the fastest fluid speed allowed
     max_speed2: f32,
+    // the start's settling (Settling, scheme.rs): its end and rate, 0 without
+    settle_time: f32,
+    settle_rate: f32,
 }
 
 // `Clock` and `NONE`: clock.wgsl, prepended (integrate.rs).
@@ -286,6 +290,10 @@ fn boundaries(@builtin(global_invocation_id) gid: vec3<u32>) {
         if xi > 0.0 {
             f *= exp(-zone.w * xi * xi * clock.dt);
         }
+    }
+    // the start's settling, over the step that began at t (advance moves t after this)
+    if clock.t_hi + clock.t_lo < K.settle_time {
+        f *= exp(-K.settle_rate * clock.dt);
     }
     if f < 1.0 {
         v = vec4<f32>(v.xyz * f, v.w);

@@ -412,6 +412,8 @@ impl GpuResident {
             mirror: grid.mirror,
             ramp: scheme.gravity_ramp.unwrap_or(0.0) as f32,
             max_speed2: (scheme.speed_limit * eos.c0).powi(2).min(3.0e38) as f32,
+            settle_time: scheme.settling.map_or(0.0, |s| s.time) as f32,
+            settle_rate: scheme.settling.map_or(0.0, |s| s.rate) as f32,
             ..Default::default()
         };
         let zones: Vec<[f32; 4]> = damping
