@@ -88,6 +88,16 @@ fn bad_coupled_input_names_the_key() {
             "release_time = 50.0",
             "coupled.release_time",
         ),
+        (
+            "dx = 0.2",
+            "dx = 0.2\nsettling = { time = 12.0, rate = 2.0 }",
+            "fluid.settling.time",
+        ),
+        (
+            "dx = 0.2",
+            "dx = 0.2\nsettling = { time = 8.0, rate = 0.0 }",
+            "fluid.settling.rate",
+        ),
     ] {
         let case = dir.join("case.toml");
         std::fs::write(&case, base.replace(from, to)).unwrap();

@@ -844,6 +844,12 @@ fn check_prints_the_jobs_and_refuses_inconsistent_cases() {
             "[radiation.phase_average]\nphases = 8\nbins = 3\n\n[radiation.tank]",
             "bins",
         ),
+        // the damped settling must end before the motion starts (here at once)
+        (
+            "\ndx = 1.115 ",
+            "\nsettling = { time = 1.0, rate = 2.0 }\ndx = 1.115 ",
+            "fluid.settling.time = 1 s runs past the start of the motion",
+        ),
     ] {
         assert!(base.contains(from), "{from}");
         let case = dir.join("case.toml");

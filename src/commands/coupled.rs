@@ -140,6 +140,15 @@ fn plan(case: &Case) -> Result<CoupledPlan> {
         );
     }
     coupling::geometry::validate_design(&spec.tank, &hull).map_err(anyhow::Error::from)?;
+    if let Some(st) = scheme.settling
+        && st.time > spec.release_time
+    {
+        anyhow::bail!(
+            "fluid.settling.time = {} s runs past coupled.release_time = {} s: the damping would act on the released body's motion; end the settling by the release",
+            st.time,
+            spec.release_time
+        );
+    }
 
     // modes, generalised mass and stiffness, weight
     let (st, kinematics) = if let Some(m) = spec.section_mass {

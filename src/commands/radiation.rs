@@ -1414,6 +1414,17 @@ fn job_consistency(
             ));
         }
     }
+    if let Some(st) = rc.scheme.settling
+        && st.time > run.motion.start + 1e-9
+    {
+        problems.push(format!(
+            "{}: fluid.settling.time = {} s runs past the start of the motion at {:.2} s (radiation.settle_periods of {:.2} s periods): the damping would take energy from the radiated flow; end it before the motion or settle longer",
+            job.folder(),
+            st.time,
+            run.motion.start,
+            job.period()
+        ));
+    }
     // (the wave zone is snapped to the lattice, so a probe at its nominal end may lie
     // up to a spacing beyond it, where the damping has barely begun)
     for (i, &d) in rc.spec.wave_probes.iter().enumerate() {
