@@ -145,6 +145,17 @@ fn check_prints_a_coupled_case_and_refuses_a_body_that_would_not_float_at_its_dr
     for what in ["fluid", "dt", "steps", "heave", "buoyancy", "consistent"] {
         assert!(text.contains(what), "no {what} in {text}");
     }
+    assert!(!text.contains("settling"), "{text}");
+    // a case that settles its start says so
+    let o = check(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/barge-2vb-decay.toml"));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{text}");
+    assert!(
+        text.contains(
+            "settling: fluid velocities relaxed at 2 1/s (by exp(-8.0) in all) until t = 4 s"
+        ),
+        "{text}"
+    );
     let base = std::fs::read_to_string(&base_path).unwrap();
     let case = dir.join("heavy.toml");
     std::fs::write(

@@ -246,6 +246,9 @@ pub fn check(case: &Case) -> Result<()> {
         p.spec.duration,
         p.spec.release_time
     );
+    if let Some(line) = super::settling_line(&p.scheme) {
+        println!("{line}");
+    }
     println!(
         "memory ≈ {:.1} MB, run time ≈ {:.2} h on 2 cores",
         e.memory / 1e6,

@@ -1671,6 +1671,9 @@ pub fn check(case: &Case) -> Result<()> {
             .join(", "),
         rc.jobs().len()
     );
+    if let Some(line) = super::settling_line(&rc.scheme) {
+        println!("{line}");
+    }
     if rc.hull.draft / dx < 3.0 {
         bail!(
             "fluid.dx = {dx} m is too coarse for the draft {} m: fewer than 3 particles across it",
