@@ -84,8 +84,8 @@ fn d_cells() -> usize {
 /// Damped settling (`fluid.settling`): while t < `time`, every fluid particle's velocity
 /// is relaxed as v ← v·exp(−rate·dt) after each step, the dynamic relaxation of a
 /// lattice start. A still tank started from a lattice keeps ringing for seconds (the
-/// held barge's heave force ±4 % of its weight after 4 s, at 9 rad/s); a rate of a few
-/// 1/s takes that out before the body is released or moved.
+/// held barge's heave force is still 2.7 % of its weight rms 4 s into the run, at
+/// 9 rad/s); a rate of a few 1/s takes that out before the body is released or moved.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Settling {
