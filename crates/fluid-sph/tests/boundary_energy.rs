@@ -3,6 +3,8 @@
 //! them, it is the rate of the walls' elastic energy, and with it the fluid's energy
 //! balance closes; without it the balance would miss what the walls store.
 
+mod common;
+
 use fluid_sph::cases::{HydrostaticTank, Layout};
 use fluid_sph::{AtRest, Kind, Simulation};
 
@@ -19,21 +21,12 @@ fn wall_elastic_energy(sim: &Simulation) -> f64 {
 fn with_dbc_the_walls_compression_power_is_their_elastic_energy_rate() {
     // Adami's tank, coarse, at full gravity from the start, its water sent sideways
     // against a wall so that fluid and walls exchange energy
-    let tank = HydrostaticTank {
-        dx: 0.05,
-        ..HydrostaticTank::adami(0.05)
-    };
+    let tank = HydrostaticTank::adami(0.05);
     assert_eq!(tank.layout, Layout::Slab { layers: 1 });
-    let mut scheme = tank.scheme();
-    scheme.gravity_ramp = None;
-    // the floor at ρ₀ would change wall densities outside the continuity equation
-    scheme.boundary_density_floor = false;
-    let mut setup = tank.setup(scheme);
-    for i in 0..setup.particles.len() {
-        if setup.particles.kind[i] == Kind::Fluid {
-            setup.particles.vel[i][0] = 0.1;
-        }
-    }
+    let setup = common::adami_tank_sent_along_x(tank.dx, 0.1, |scheme| {
+        // the floor at ρ₀ would change wall densities outside the continuity equation
+        scheme.boundary_density_floor = false;
+    });
     let mut sim = Simulation::new(setup).unwrap();
     let mut drv = AtRest(0);
     let (e0, w0) = (sim.fluid_energy().total(), wall_elastic_energy(&sim));

@@ -2,23 +2,14 @@
 //! exp(−rate·dt) over each step, walls and body untouched; from then on the step is the
 //! plain one.
 
-use fluid_sph::cases::HydrostaticTank;
+mod common;
+
 use fluid_sph::{AtRest, Kind, Settling, Simulation};
 
-/// Adami's tank at full gravity from the start, its water sent sideways, so that every
-/// fluid particle has a velocity to relax.
+/// Adami's tank with its water sent sideways, so that every fluid particle has a
+/// velocity to relax.
 fn moving_tank(settling: Option<Settling>) -> fluid_sph::Setup {
-    let tank = HydrostaticTank::adami(0.05);
-    let mut scheme = tank.scheme();
-    scheme.gravity_ramp = None;
-    scheme.settling = settling;
-    let mut setup = tank.setup(scheme);
-    for i in 0..setup.particles.len() {
-        if setup.particles.kind[i] == Kind::Fluid {
-            setup.particles.vel[i][0] = 0.1;
-        }
-    }
-    setup
+    common::adami_tank_sent_along_x(0.05, 0.1, |scheme| scheme.settling = settling)
 }
 
 /// A simulation of `setup`'s scheme started from `from`'s state.
