@@ -98,6 +98,16 @@ fn bad_coupled_input_names_the_key() {
             "dx = 0.2\nsettling = { time = 8.0, rate = 0.0 }",
             "fluid.settling.rate",
         ),
+        (
+            "release_time = 10.0",
+            "release_time = 10.0\nrest_smoothing = 2.0",
+            "coupled.rest_smoothing",
+        ),
+        (
+            "release_time = 10.0",
+            "release_time = 10.0\nrest_run = true\nrest_smoothing = -1.0",
+            "coupled.rest_smoothing",
+        ),
     ] {
         let case = dir.join("case.toml");
         std::fs::write(&case, base.replace(from, to)).unwrap();
@@ -153,7 +163,7 @@ fn check_prints_a_coupled_case_and_refuses_a_body_that_would_not_float_at_its_dr
     assert!(
         text.contains(
             "settling: fluid velocities relaxed at 2 1/s (by exp(-8.0) in all) until t = 4 s"
-        ),
+        ) && text.contains("rest run: the case with every mode held runs first"),
         "{text}"
     );
     let base = std::fs::read_to_string(&base_path).unwrap();
@@ -265,6 +275,58 @@ fn the_barge_s_wet_2vb_frequency_matches_its_forced_run() {
     assert!(
         (de - work).abs() < 1e-6 * released,
         "energy change {de} against work {work}"
+    );
+    // The case's rest run (coupled.rest_run): it ran with every mode held, and the
+    // change of its forces since the release is what the decay's structure did not
+    // feel. The tank's long waves raise the held hull's 2VB force by about 4e5 N from
+    // 9 s on; without the rest run the decay's mean follows them (its local mean rises
+    // by 0.004 within 10.4 s), with it the mean stays within 0.0012.
+    let rest: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(decay.join("rest").join("summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert!(
+        rest["modes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|m| m["decay"].is_null()),
+        "the rest run held every mode: {rest}"
+    );
+    let mut reader = csv::Reader::from_path(decay.join("coupled.csv")).unwrap();
+    let header = reader.headers().unwrap().clone();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no {name} in {header:?}"))
+    };
+    let (ct, cq, cr) = (col("time"), col("q_2VB"), col("F_rest_2VB"));
+    let rows: Vec<(f64, f64, f64)> = reader
+        .records()
+        .map(|r| {
+            let r = r.unwrap();
+            let v = |c: usize| r[c].trim().parse::<f64>().unwrap();
+            (v(ct), v(cq), v(cr))
+        })
+        .collect();
+    assert!(rows.iter().filter(|r| r.0 < 5.0).all(|r| r.2 == 0.0));
+    let largest = rows.iter().map(|r| r.2.abs()).fold(0.0f64, f64::max);
+    assert!(largest > 1e5, "the tank's transient on 2VB: {largest} N");
+    let extremes: Vec<f64> = rows
+        .windows(3)
+        .filter(|w| w[1].0 > 5.2 && (w[1].1 - w[0].1) * (w[2].1 - w[1].1) <= 0.0)
+        .map(|w| w[1].1)
+        .collect();
+    let local_means: Vec<f64> = extremes
+        .windows(3)
+        .map(|e| 0.5 * e[1] + 0.25 * (e[0] + e[2]))
+        .collect();
+    let spread = local_means.iter().fold(f64::MIN, |a, b| a.max(*b))
+        - local_means.iter().fold(f64::MAX, |a, b| a.min(*b));
+    assert!(
+        local_means.len() >= 4 && spread < 0.0025,
+        "the decay's local means {local_means:?}"
     );
 }
 

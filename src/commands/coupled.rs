@@ -249,6 +249,12 @@ pub fn check(case: &Case) -> Result<()> {
     if let Some(line) = super::settling_line(&p.scheme) {
         println!("{line}");
     }
+    if p.spec.rest_run {
+        println!(
+            "rest run: the case with every mode held runs first (into rest/); its forces' change since the release, averaged over {:.2} s, is taken out of the fluid force",
+            p.spec.rest_window()
+        );
+    }
     println!(
         "memory ≈ {:.1} MB, run time ≈ {:.2} h on 2 cores",
         e.memory / 1e6,
@@ -291,6 +297,7 @@ pub fn check(case: &Case) -> Result<()> {
 
 /// Builds the structure's coordinates and the tank, and runs the case into `out`.
 pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<CoupledSummary> {
+    // the case is checked before its rest run takes its time
     let CoupledPlan {
         spec,
         scheme,
@@ -299,6 +306,7 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
         layout,
         buoyancy,
     } = plan(case)?;
+    let rest = rest_run(case, out, resume, quiet)?;
     let mut setup = layout
         .build(&scheme, &st.modes, &st.modes, kinematics)
         .map_err(anyhow::Error::from)?;
@@ -339,11 +347,13 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
             }
         })
         .collect();
-    let structure = Rc::new(RefCell::new(
-        ModalStructure::new(dofs, layout.symmetry_factor)
-            .map_err(anyhow::Error::from)?
-            .with_release_time(spec.release_time),
-    ));
+    let mut modal = ModalStructure::new(dofs, layout.symmetry_factor)
+        .map_err(anyhow::Error::from)?
+        .with_release_time(spec.release_time);
+    if let Some(r) = rest.clone() {
+        modal = modal.with_rest_force(r);
+    }
+    let structure = Rc::new(RefCell::new(modal));
     let mut driver = SharedStructure(structure.clone());
     let mut sim = Simulation::new(setup).map_err(anyhow::Error::from)?;
     let names: Vec<String> = st.modes.iter().map(|m| m.name.clone()).collect();
@@ -362,6 +372,9 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
         ]
         .map(String::from),
     );
+    if rest.is_some() {
+        header.extend(names.iter().map(|n| format!("F_rest_{n}")));
+    }
     let plan = RunPlan {
         end_time: spec.duration,
         vtk_interval: spec.vtk_interval,
@@ -414,6 +427,10 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
             w.damping,
             w.added_mass_correction,
         ]);
+        if rest.is_some() {
+            let t = info.time + info.dt;
+            row.extend((0..f.len()).map(|r| s.rest_force(r, t)));
+        }
         rec.row(0, &row)
     });
     result?;
@@ -481,6 +498,61 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
         print_summary(&report);
     }
     Ok(report)
+}
+
+/// Folder of a coupled run's rest run (`coupled.rest_run`), inside its output folder.
+pub const REST_FOLDER: &str = "rest";
+
+/// With `coupled.rest_run`: runs the case's rest twin (every mode held) into
+/// `out/rest/`, or reuses a finished one when the run resumes, and returns the change of
+/// its forces since the release, smoothed ([`coupling::rest_force`]).
+fn rest_run(
+    case: &Case,
+    out: &Path,
+    resume: bool,
+    quiet: bool,
+) -> Result<Option<coupling::rest_force::RestForce>> {
+    let Some(spec) = case.coupled.as_ref().filter(|s| s.rest_run) else {
+        return Ok(None);
+    };
+    let dir = out.join(REST_FOLDER);
+    let finished = dir.join("summary.json").exists();
+    if !(resume && finished) {
+        let mut twin = case.clone();
+        twin.coupled = Some(spec.rest_twin());
+        if !quiet {
+            println!(
+                "rest run (every mode held, the tank's own forces) into {}",
+                dir.display()
+            );
+        }
+        let resume_rest = resume && dir.join(crate::runner::CHECKPOINT).exists();
+        run(&twin, &dir, resume_rest, true).context("the rest run (coupled.rest_run)")?;
+    } else if !quiet {
+        println!(
+            "rest run: finished before, read back from {}",
+            dir.display()
+        );
+    }
+    let table = read_numeric_csv(&dir.join("coupled.csv"))?;
+    let modes = (table.len() - 7) / 3;
+    let forces: Vec<Vec<f64>> = (0..modes).map(|r| table[3 + 3 * r].clone()).collect();
+    let rest = coupling::rest_force::RestForce::new(
+        &table[0],
+        &forces,
+        spec.release_time,
+        spec.rest_window(),
+    )
+    .map_err(anyhow::Error::from)
+    .context("the rest run's record (rest/coupled.csv)")?;
+    if rest.end() < spec.duration - spec.rest_window() {
+        bail!(
+            "the rest run's record ends at {:.3} s, before the run's {} s: run again without --resume",
+            rest.end(),
+            spec.duration
+        );
+    }
+    Ok(Some(rest))
 }
 
 fn print_summary(r: &CoupledSummary) {

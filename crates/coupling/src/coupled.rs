@@ -62,11 +62,45 @@ pub struct CoupledSpec {
     /// Checkpoint interval (s) [duration / 10].
     #[serde(default)]
     pub checkpoint_interval: Option<f64>,
+    /// Run the case first with every mode held at rest (into `rest/`), and drive the
+    /// structure with the fluid force less that rest run's change since the release:
+    /// the tank's own slow transients are taken out of the record
+    /// ([`crate::rest_force`]) [false].
+    #[serde(default)]
+    pub rest_run: bool,
+    /// Width (s) of the centred moving average over the rest run's forces before they
+    /// are subtracted, so its particle noise is not added to the run
+    /// [two periods at design_omega].
+    #[serde(default)]
+    pub rest_smoothing: Option<f64>,
     /// `[coupled.tank]`.
     pub tank: TankDesign,
 }
 
 impl CoupledSpec {
+    /// The rest run's smoothing width (s): `rest_smoothing`, or two periods at
+    /// `design_omega`.
+    pub fn rest_window(&self) -> f64 {
+        self.rest_smoothing
+            .unwrap_or(4.0 * std::f64::consts::PI / self.design_omega)
+    }
+
+    /// The rest run's case: every mode held at q = 0 with no forcing, no rest run of
+    /// its own; the tank, the scheme, the hold and the duration unchanged.
+    pub fn rest_twin(&self) -> Self {
+        let mut twin = self.clone();
+        twin.rest_run = false;
+        twin.rest_smoothing = None;
+        for m in twin.modes.values_mut() {
+            *m = ModeSettings {
+                held: true,
+                added_mass_estimate: m.added_mass_estimate,
+                ..ModeSettings::default()
+            };
+        }
+        twin
+    }
+
     /// Checks the settings against the case's mode names.
     pub fn validate(&self, mode_names: &[String]) -> Result<(), CouplingError> {
         if self.modes.is_empty() {
@@ -166,6 +200,26 @@ impl CoupledSpec {
                 ));
             }
             (None, None) => {}
+        }
+        if let Some(w) = self.rest_smoothing {
+            if !self.rest_run {
+                return Err(CouplingError::invalid(
+                    "coupled.rest_smoothing",
+                    "is only for rest runs (set coupled.rest_run = true)",
+                ));
+            }
+            if !(w.is_finite() && w > 0.0) {
+                return Err(CouplingError::invalid(
+                    "coupled.rest_smoothing",
+                    format!("must be positive (got {w})"),
+                ));
+            }
+        }
+        if self.rest_run && self.vacuum {
+            return Err(CouplingError::invalid(
+                "coupled.rest_run",
+                "a run in vacuum has no fluid whose transients a rest run would take out",
+            ));
         }
         crate::check_intervals(&[
             ("coupled.vtk_interval", self.vtk_interval),

@@ -16,6 +16,7 @@ pub mod modal;
 pub mod phase_average;
 pub mod radiation;
 pub mod reference;
+pub mod rest_force;
 pub mod table;
 pub mod wamit;
 

@@ -37,6 +37,7 @@ use fluid_sph::{BodyDriver, Kinematics};
 use serde::{Deserialize, Serialize};
 
 use crate::CouplingError;
+use crate::rest_force::RestForce;
 
 /// A harmonic generalised force E(t) = amplitude · sin(ω t).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -105,6 +106,7 @@ pub struct ModalStructure {
     work: Work,
     release: f64,
     released: bool,
+    rest: Option<RestForce>,
 }
 
 /// Work done on the structure since the start, summed over the modes (J): by the
@@ -162,6 +164,7 @@ impl ModalStructure {
             released: false,
             dofs,
             force_scale,
+            rest: None,
         };
         s.release_now();
         Ok(s)
@@ -177,6 +180,20 @@ impl ModalStructure {
             self.qdot.iter_mut().for_each(|v| *v = 0.0);
         }
         self
+    }
+
+    /// Drives the structure with the fluid force less `rest`'s change since the
+    /// release (`coupled.rest_run`: the tank's own transients taken out). The rest
+    /// forces are whole-body forces, as [`Self::last_forces`] records them.
+    pub fn with_rest_force(mut self, rest: RestForce) -> Self {
+        self.rest = Some(rest);
+        self
+    }
+
+    /// The rest run's change subtracted from mode r's force at time t (0 without a
+    /// rest run).
+    pub fn rest_force(&self, r: usize, t: f64) -> f64 {
+        self.rest.as_ref().map_or(0.0, |rest| rest.at(r, t))
     }
 
     /// q and q̇ of the initial conditions (a held mode has no velocity).
@@ -203,7 +220,8 @@ impl ModalStructure {
         }
     }
 
-    /// The whole-body fluid forces of the last corrector.
+    /// The whole-body fluid forces of the last corrector (before a rest run's change
+    /// is taken out).
     pub fn last_forces(&self) -> &[f64] {
         &self.last_force
     }
@@ -266,8 +284,13 @@ impl ModalStructure {
         self.work = work;
     }
 
-    fn force(&self, forces: &[f64], r: usize) -> f64 {
+    fn fluid_force(&self, forces: &[f64], r: usize) -> f64 {
         forces.get(r).copied().unwrap_or(0.0) * self.force_scale
+    }
+
+    /// The force that drives mode r at time t: the fluid's less the rest run's change.
+    fn force(&self, forces: &[f64], r: usize, t: f64) -> f64 {
+        self.fluid_force(forces, r) - self.rest_force(r, t)
     }
 
     /// Predictor: q and q̇ at t + dt/2 from the forces at t (no state change).
@@ -280,7 +303,7 @@ impl ModalStructure {
             if d.held {
                 continue;
             }
-            let rhs = self.force(forces, r)
+            let rhs = self.force(forces, r, t)
                 + d.weight
                 + d.external(t)
                 + d.added_mass_estimate * self.accel[r]
@@ -296,8 +319,8 @@ impl ModalStructure {
     /// Corrector: advances the state to t + dt with the forces at t + dt/2.
     fn correct(&mut self, t: f64, dt: f64, forces: &[f64]) {
         for r in 0..self.dofs.len() {
-            let f = self.force(forces, r);
-            self.last_force[r] = f;
+            self.last_force[r] = self.fluid_force(forces, r);
+            let f = self.force(forces, r, t + 0.5 * dt);
             let d = &self.dofs[r];
             if d.held || !self.released {
                 continue;
@@ -435,6 +458,44 @@ mod tests {
         let scale = w.fluid.abs() + w.external.abs() + w.damping.abs() + e0;
         assert!(((s.energy() - e0) - balance).abs() < 1e-9 * scale);
         assert!(w.damping > 0.0 && w.fluid.abs() > 0.0);
+    }
+
+    /// A slow ramp in the fluid force that a rest run recorded as well is not felt: the
+    /// structure moves as without it, and the record keeps the fluid force itself.
+    #[test]
+    fn a_rest_runs_change_is_taken_out_of_the_fluid_force() {
+        let (dt, steps) = (1e-3, 8000);
+        // a force growing steadily from the release at 1 s on
+        let ramp = |t: f64| 50.0 * (t - 1.0);
+        let record: Vec<f64> = (0..=steps).map(|i| i as f64 * dt).collect();
+        let rest_force: Vec<f64> = record.iter().map(|&t| 7.0 + ramp(t)).collect();
+        // the moving average keeps a linear record where its window is whole
+        let rest = RestForce::new(&record, &[rest_force], 1.0, 0.2).unwrap();
+        let released = |s: ModalStructure| s.with_release_time(1.0);
+        let mut plain = released(ModalStructure::new(vec![dof(3.0, 70.0)], 1.0).unwrap());
+        let mut corrected =
+            released(ModalStructure::new(vec![dof(3.0, 70.0)], 1.0).unwrap()).with_rest_force(rest);
+        let mut uncorrected = released(ModalStructure::new(vec![dof(3.0, 70.0)], 1.0).unwrap());
+        let n = steps - 200;
+        let za = crossings(&mut plain, dt, n, |_, q| -3.0 * q);
+        let zb = crossings(&mut corrected, dt, n, |t, q| -3.0 * q + ramp(t));
+        crossings(&mut uncorrected, dt, n, |t, q| -3.0 * q + ramp(t));
+        assert!(za.len() > 3 && za.len() == zb.len());
+        for (a, b) in za.iter().zip(&zb) {
+            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
+        assert!(
+            (plain.q[0] - corrected.q[0]).abs() < 1e-9,
+            "{} vs {}",
+            plain.q[0],
+            corrected.q[0]
+        );
+        // the ramp was there: without the rest force the structure feels it
+        assert!((uncorrected.q[0] - plain.q[0]).abs() > 0.5);
+        // and the record keeps the fluid force itself
+        let t_mid = (n as f64 - 0.5) * dt;
+        let fluid = -3.0 * corrected.q[0] + ramp(t_mid);
+        assert!((corrected.last_forces()[0] - fluid).abs() < 0.01);
     }
 
     #[test]
