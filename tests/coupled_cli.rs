@@ -279,7 +279,7 @@ fn the_barge_s_wet_2vb_frequency_matches_its_forced_run() {
     // The case's rest run (coupled.rest_run): it ran with every mode held, and the
     // change of its forces since the release is what the decay's structure did not
     // feel. The tank at rest raises the held hull's 2VB force by about 4e5 N from
-    // 9 s on; without the rest run the decay's mean follows them (its local mean rises
+    // 9 s on; without the rest run the decay's mean follows it (its local mean rises
     // by 0.004 within 10.4 s), with it the mean stays within 0.0012.
     let rest: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(decay.join("rest").join("summary.json")).unwrap(),
