@@ -4,7 +4,7 @@
 //! A finite SPH tank is never quite still after its lattice start. On the barge held
 //! at rest (`cases/barge-2vb-decay.toml`) the 2VB force rises by 4.7e5 N between 8 s
 //! and 12 s and falls back by 21 s, with or without settling and in longer tanks
-//! alike (README, "Two-way coupled runs"). The free 2VB mode follows that force
+//! alike: its fluid goes unstable from the floor (README, "Two-way coupled runs"). The free 2VB mode follows that force
 //! quasi-statically, so its decay record's mean drifts by a quarter of its amplitude. To linear order the tank's transient and the
 //! body's radiation add, so driving the structure with the fluid force less the rest
 //! run's change since the release removes it. The rest run's particle noise is not
