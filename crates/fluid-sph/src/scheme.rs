@@ -83,9 +83,13 @@ fn d_cells() -> usize {
 
 /// Damped settling (`fluid.settling`): while t < `time`, every fluid particle's velocity
 /// is relaxed as v ← v·exp(−rate·dt) after each step, the dynamic relaxation of a
-/// lattice start. A still tank started from a lattice keeps ringing for seconds (the
-/// held barge's heave force is still 2.7 % of its weight rms 4 s into the run, at
-/// 9 rad/s); a rate of a few 1/s takes that out before the body is released or moved.
+/// lattice start. A still tank started from a lattice rings for seconds (the held
+/// barge's heave force is still 2.7 % of its weight rms 4 s into the run, at 9 rad/s),
+/// and then the lattice compacts under gravity, the potential energy it gives up
+/// stirring the water (0.2 m/s rms in 15 m of water at dx = 1.86 m, from about 5 s). A
+/// fast rate (2/s) takes out the ringing but holds the compaction back only while it
+/// lasts; a slow one (0.5/s over 24 s there) lets the compaction happen and takes its
+/// energy (`tests/settling.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Settling {

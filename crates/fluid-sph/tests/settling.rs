@@ -4,6 +4,7 @@
 
 mod common;
 
+use fluid_sph::cases::{HydrostaticTank, Layout};
 use fluid_sph::{AtRest, Kind, Settling, Simulation};
 
 /// Adami's tank with its water sent sideways, so that every fluid particle has a
@@ -98,4 +99,82 @@ fn a_settling_without_a_positive_time_or_rate_is_refused_naming_the_key() {
             .to_string();
         assert!(err.contains(key), "{err}");
     }
+}
+
+/// The coarse barge's still tank as a 2-D slab: 15 m of water in 8 particle layers
+/// (dx = 1.875 m, the barge cases' draft / 3 rounded to fill the depth), 75 m long.
+fn coarse_still_tank(settling: Option<Settling>) -> fluid_sph::Setup {
+    let tank = HydrostaticTank {
+        width: 75.0,
+        depth: 15.0,
+        dx: 1.875,
+        gravity: 9.81,
+        ramp: 0.0,
+        layout: Layout::Slab { layers: 1 },
+    };
+    let mut scheme = tank.scheme();
+    scheme.gravity_ramp = None;
+    scheme.density = 1025.0;
+    scheme.settling = settling;
+    tank.setup(scheme)
+}
+
+/// The largest fluid kinetic energy over (from, to], sampled every 0.25 s, and the
+/// potential energy's change since t = 0 at `to`, both over M g H.
+fn kinetic_peak_and_sinking(setup: fluid_sph::Setup, from: f64, to: f64) -> (f64, f64) {
+    let mut sim = Simulation::new(setup).unwrap();
+    let p = sim.particles();
+    let mass: f64 = (0..p.len())
+        .filter(|&i| p.kind[i] == Kind::Fluid)
+        .map(|i| p.mass[i])
+        .sum();
+    let scale = mass * 9.81 * 15.0;
+    let e0 = sim.fluid_energy();
+    let (mut peak, mut next) = (0.0f64, 0.25);
+    while sim.time() < to {
+        sim.step(&mut AtRest(0)).unwrap();
+        if sim.time() >= next {
+            next += 0.25;
+            if sim.time() > from {
+                peak = peak.max(sim.fluid_energy().kinetic / scale);
+            }
+        }
+    }
+    (peak, (sim.fluid_energy().potential - e0.potential) / scale)
+}
+
+/// A tank this coarse started from the lattice does not stay at rest: the lattice
+/// compacts under gravity, from the first layer on the floor, and the potential energy
+/// it gives up (1.2e-3 M g H in 16 s, the column's centre 0.018 m lower) runs the water
+/// at up to 2.7e-4 M g H of kinetic energy (0.27 m/s rms) from about 5 s until it is
+/// viscously spent (1e-5 by 50 s). The same happens in 3-D, with or without a hull, for
+/// every scheme variant tried (README, "Two-way coupled runs"). A fast settling
+/// (2/s) only holds the lattice while it lasts; a slow one (0.5/s over 24 s) lets the
+/// compaction happen in the hold and takes its energy out, so the tank after it is
+/// 30 times quieter (7e-6). Measured: plain peak 2.8e-4 over 8–16 s, settled peak
+/// 7.7e-6 over 24–40 s.
+#[test]
+fn a_slow_settling_lets_a_coarse_lattice_compact_before_the_run() {
+    let (plain_peak, plain_sinking) = kinetic_peak_and_sinking(coarse_still_tank(None), 8.0, 16.0);
+    let slow = Settling {
+        time: 24.0,
+        rate: 0.5,
+    };
+    let (settled_peak, settled_sinking) =
+        kinetic_peak_and_sinking(coarse_still_tank(Some(slow)), 24.0, 40.0);
+    println!(
+        "plain: KE peak {plain_peak:.3e}, PE change {plain_sinking:.3e}; slow settling: KE peak {settled_peak:.3e}, PE change {settled_sinking:.3e} (over M g H)"
+    );
+    assert!(
+        plain_peak > 1e-4 && plain_sinking < -5e-4,
+        "the lattice start compacts (plain KE peak {plain_peak:.3e}, PE change {plain_sinking:.3e})"
+    );
+    assert!(
+        settled_sinking < -5e-4,
+        "the slow settling lets it compact ({settled_sinking:.3e})"
+    );
+    assert!(
+        settled_peak < 2e-5 && settled_peak < plain_peak / 10.0,
+        "the tank after a slow settling is quiet: {settled_peak:.3e} against {plain_peak:.3e}"
+    );
 }
