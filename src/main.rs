@@ -279,10 +279,14 @@ enum Validation {
     /// √((k + C)/(m + A_2VB,2VB(ω))).
     #[command(name = "wet-2vb")]
     Wet2vb {
+        /// A variant of cases/barge-2vb-decay.toml (another hold, settling or tank) to
+        /// run instead of that case, which is built in.
+        #[arg(long)]
+        case: Option<PathBuf>,
         /// Particle spacing [the case's, draft/3].
         #[arg(long)]
         dx: Option<f64>,
-        /// Length of the coupled run (s) [the case's, 15 s].
+        /// Length of the coupled run (s) [the case's, 35 s].
         #[arg(long)]
         duration: Option<f64>,
         /// Output folder (finished runs there are not repeated).
@@ -500,12 +504,13 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 commands::validate::heave_decay(dx, duration, &out, quiet)?;
             }
             Validation::Wet2vb {
+                case,
                 dx,
                 duration,
                 out,
                 quiet,
             } => {
-                commands::validate::wet_2vb(dx, duration, &out, quiet)?;
+                commands::validate::wet_2vb(case.as_deref(), dx, duration, &out, quiet)?;
             }
         },
         Command::Bench {

@@ -127,7 +127,17 @@ fn decay_validations_refuse_bad_options_naming_them() {
         ("heave-decay", vec!["--dx=-0.1"], "--dx"),
         ("heave-decay", vec!["--duration", "3"], "--duration"),
         ("wet-2vb", vec!["--dx", "3.0"], "--dx"),
-        ("wet-2vb", vec!["--duration", "4.9"], "--duration"),
+        ("wet-2vb", vec!["--duration", "24.9"], "--duration"),
+        (
+            "wet-2vb",
+            vec!["--case", "cases/default.toml"],
+            "no [coupled] table",
+        ),
+        (
+            "wet-2vb",
+            vec!["--case", "cases/no-such-case.toml"],
+            "no-such-case.toml",
+        ),
     ] {
         let err = common::refused(
             common::bin()
@@ -162,7 +172,7 @@ fn check_prints_a_coupled_case_and_refuses_a_body_that_would_not_float_at_its_dr
     assert!(o.status.success(), "{text}");
     assert!(
         text.contains(
-            "settling: fluid velocities relaxed at 2 1/s (by exp(-8.0) in all) until t = 4 s"
+            "settling: fluid velocities relaxed at 0.5 1/s (by exp(-12.0) in all) until t = 24 s"
         ) && text.contains("rest run: the case with every mode held runs first"),
         "{text}"
     );
@@ -196,25 +206,38 @@ fn check_prints_a_coupled_case_and_refuses_a_body_that_would_not_float_at_its_dr
 }
 
 /// The barge's free 2VB decay in water against this project's own forced 2VB run at the
-/// decay's frequency (`validate wet-2vb --duration 12`: the case's 5 s of settling and 7 s
-/// of decay instead of 10, about 5 minutes on 2 cores; the full case's period error is
-/// +0.1 %, this one's +0.5 %). The criterion: the wet frequency within 5 % of
-/// √((k + C)/(m + A(ω))). Without the fluid's hydrostatic restoring C the prediction is
-/// measurably worse.
+/// decay's frequency (`validate wet-2vb --case <variant> --duration 12`). The variant is
+/// `cases/barge-2vb-decay.toml` with the hold it had before its 24 s slow settling: a
+/// fast settling (2/s) over 4 s of a 5 s hold, then 7 s of decay, about 5 minutes on 2
+/// cores (the case's own 25 s hold would take three times as long). The tank's lattice
+/// compaction then comes after the release, which is what the rest run is tested on.
+/// The criterion: the wet frequency within 5 % of √((k + C)/(m + A(ω))).
+/// Without the fluid's hydrostatic restoring C the prediction is measurably worse.
 #[test]
 fn the_barge_s_wet_2vb_frequency_matches_its_forced_run() {
     let _slot = common::solver_slot();
     let out = common::temp_dir("cpl", "wet-2vb");
+    let shipped = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/barge-2vb-decay.toml"),
+    )
+    .unwrap();
+    let short_hold = shipped
+        .replace(
+            "settling = { time = 24.0, rate = 0.5 }",
+            "settling = { time = 4.0, rate = 2.0 }",
+        )
+        .replace("release_time = 25.0", "release_time = 5.0");
+    assert!(
+        short_hold.contains("rate = 2.0 }") && short_hold.contains("release_time = 5.0"),
+        "the shipped case's hold is no longer where the test edits it"
+    );
+    let variant = out.join("barge-2vb-short-hold.toml");
+    std::fs::write(&variant, short_hold).unwrap();
     let o = common::bin()
-        .args([
-            "validate",
-            "wet-2vb",
-            "--duration",
-            "12",
-            "--quiet",
-            "--out",
-        ])
-        .arg(&out)
+        .args(["validate", "wet-2vb", "--case"])
+        .arg(&variant)
+        .args(["--duration", "12", "--quiet", "--out"])
+        .arg(out.join("runs"))
         .output()
         .unwrap();
     let text = String::from_utf8_lossy(&o.stdout);
@@ -249,7 +272,7 @@ fn the_barge_s_wet_2vb_frequency_matches_its_forced_run() {
     // work done on it by the fluid, gravity and the stabilisation's lagged term (the
     // trapezoidal corrector makes this exact to round-off), on the scale of the energy
     // given at the release.
-    let decay = std::fs::read_dir(&out)
+    let decay = std::fs::read_dir(out.join("runs"))
         .unwrap()
         .map(|e| e.unwrap().path())
         .find(|p| {

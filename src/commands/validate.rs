@@ -762,24 +762,35 @@ periods = 5
 depth = 15.0
 "#;
 
-/// Free decay of the barge's 2VB mode in water (`cases/barge-2vb-decay.toml`, built in;
-/// optionally at another spacing or duration) against a forced 2VB run at the
-/// frequency it oscillates at (issue 6): the wet frequency within 5 % of
-/// √((k + C)/(m + A_2VB,2VB(ω))) with A at that frequency (the fluid also adds its
-/// hydrostatic restoring C to the beam's k); the decrement is printed, not judged.
+/// Free decay of the barge's 2VB mode in water (`cases/barge-2vb-decay.toml`, built in,
+/// or a variant of it from `case_file`; optionally at another spacing or duration)
+/// against a forced 2VB run at the frequency it oscillates at (issue 6): the wet
+/// frequency within 5 % of √((k + C)/(m + A_2VB,2VB(ω))) with A at that frequency (the
+/// fluid also adds its hydrostatic restoring C to the beam's k); the decrement is
+/// printed, not judged.
 pub fn wet_2vb(
+    case_file: Option<&std::path::Path>,
     dx: Option<f64>,
     duration: Option<f64>,
     out: &std::path::Path,
     quiet: bool,
 ) -> Result<DecayCheck> {
-    let mut case =
-        crate::builtin::parse(crate::builtin::BARGE_2VB_DECAY_CASE, "barge-2vb-decay.toml")?;
+    let mut case = match case_file {
+        Some(path) => crate::case::Case::load(path)?,
+        None => {
+            crate::builtin::parse(crate::builtin::BARGE_2VB_DECAY_CASE, "barge-2vb-decay.toml")?
+        }
+    };
+    if case.coupled.is_none() {
+        anyhow::bail!(
+            "--case {}: has no [coupled] table (a variant of cases/barge-2vb-decay.toml is expected)",
+            case_file
+                .map(|p| p.display().to_string())
+                .unwrap_or_default()
+        );
+    }
     adjust_coupled_case(&mut case, dx, duration)?;
-    let spec = case
-        .coupled
-        .as_ref()
-        .expect("the built-in case has [coupled]");
+    let spec = case.coupled.as_ref().expect("checked above");
     println!(
         "Free 2VB decay of the barge (L 120 m, B 14 m, T 5.575 m), dx = {:.4} m, released at {} s, {} s in all; whole body",
         case.fluid()?.dx,

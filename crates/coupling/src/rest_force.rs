@@ -1,11 +1,13 @@
 //! The tank's own force on a body at rest, as a rest run records it, to be taken out
 //! of a two-way coupled run (`coupled.rest_run`).
 //!
-//! A finite SPH tank is never quite still after its lattice start. On the barge held
-//! at rest (`cases/barge-2vb-decay.toml`) the 2VB force rises by 4.7e5 N between 8 s
-//! and 12 s and falls back by 21 s, with or without settling and in longer tanks
-//! alike: its fluid goes unstable from the floor (README, "Two-way coupled runs"). The free 2VB mode follows that force
-//! quasi-statically, so its decay record's mean drifts by a quarter of its amplitude. To linear order the tank's transient and the
+//! A finite SPH tank is never quite still after its lattice start: the lattice compacts
+//! under gravity and stirs the water (README, "Two-way coupled runs"). On the barge held
+//! at rest (`cases/barge-2vb-decay.toml` with a fast settling over its first 4 s) the
+//! 2VB force rises by 4.7e5 N between 8 s and 12 s and falls back by 21 s; after the
+//! case's slow settling it still dips by 1.7e5 N. The free 2VB mode follows that force
+//! quasi-statically, so its decay record's mean drifts (by a quarter of its amplitude
+//! after the fast settling). To linear order the tank's transient and the
 //! body's radiation add, so driving the structure with the fluid force less the rest
 //! run's change since the release removes it. The rest run's particle noise is not
 //! the run's own (the trajectories part after the release), so it is smoothed first.
