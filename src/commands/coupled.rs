@@ -306,7 +306,7 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
         layout,
         buoyancy,
     } = plan(case)?;
-    let rest = rest_run(case, out, resume, quiet)?;
+    let rest = rest_run(case, out, resume, quiet, st.modes.len())?;
     let mut setup = layout
         .build(&scheme, &st.modes, &st.modes, kinematics)
         .map_err(anyhow::Error::from)?;
@@ -350,7 +350,8 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
     let mut modal = ModalStructure::new(dofs, layout.symmetry_factor)
         .map_err(anyhow::Error::from)?
         .with_release_time(spec.release_time);
-    if let Some(r) = rest.clone() {
+    let with_rest = rest.is_some();
+    if let Some(r) = rest {
         modal = modal.with_rest_force(r);
     }
     let structure = Rc::new(RefCell::new(modal));
@@ -372,7 +373,7 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
         ]
         .map(String::from),
     );
-    if rest.is_some() {
+    if with_rest {
         header.extend(names.iter().map(|n| format!("F_rest_{n}")));
     }
     let plan = RunPlan {
@@ -427,7 +428,7 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
             w.damping,
             w.added_mass_correction,
         ]);
-        if rest.is_some() {
+        if with_rest {
             let t = info.time + info.dt;
             row.extend((0..f.len()).map(|r| s.rest_force(r, t)));
         }
@@ -505,12 +506,14 @@ pub const REST_FOLDER: &str = "rest";
 
 /// With `coupled.rest_run`: runs the case's rest twin (every mode held) into
 /// `out/rest/`, or reuses a finished one when the run resumes, and returns the change of
-/// its forces since the release, smoothed ([`coupling::rest_force`]).
+/// its forces since the release, smoothed ([`coupling::rest_force`]), for the `modes`
+/// modes of the case.
 fn rest_run(
     case: &Case,
     out: &Path,
     resume: bool,
     quiet: bool,
+    modes: usize,
 ) -> Result<Option<coupling::rest_force::RestForce>> {
     let Some(spec) = case.coupled.as_ref().filter(|s| s.rest_run) else {
         return Ok(None);
@@ -535,7 +538,6 @@ fn rest_run(
         );
     }
     let table = read_numeric_csv(&dir.join("coupled.csv"))?;
-    let modes = (table.len() - 7) / 3;
     let forces: Vec<Vec<f64>> = (0..modes).map(|r| table[3 + 3 * r].clone()).collect();
     let rest = coupling::rest_force::RestForce::new(
         &table[0],

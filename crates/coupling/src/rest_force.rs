@@ -106,10 +106,7 @@ fn moving_average(t: &[f64], y: &[f64], window: f64) -> Vec<f64> {
     let integral_to = |x: f64| {
         let x = x.clamp(t[0], t[n - 1]);
         let k = t.partition_point(|v| *v <= x).clamp(1, n - 1);
-        let (t0, t1) = (t[k - 1], t[k]);
-        let s = if t1 > t0 { (x - t0) / (t1 - t0) } else { 0.0 };
-        let yx = y[k - 1] + s * (y[k] - y[k - 1]);
-        area[k - 1] + 0.5 * (y[k - 1] + yx) * (x - t0)
+        area[k - 1] + 0.5 * (y[k - 1] + interpolate(t, y, x)) * (x - t[k - 1])
     };
     t.iter()
         .map(|&ti| {

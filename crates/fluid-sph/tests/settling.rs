@@ -146,13 +146,13 @@ fn kinetic_peak_and_sinking(setup: fluid_sph::Setup, from: f64, to: f64) -> (f64
 /// A tank this coarse started from the lattice does not stay at rest: the lattice
 /// compacts under gravity, from the first layer on the floor, and the potential energy
 /// it gives up (1.2e-3 M g H in 16 s, the column's centre 0.018 m lower) runs the water
-/// at up to 2.7e-4 M g H of kinetic energy (0.27 m/s rms) from about 5 s until it is
+/// at up to 2.9e-4 M g H of kinetic energy (0.29 m/s rms) from about 5 s until it is
 /// viscously spent (1e-5 by 50 s). The same happens in 3-D, with or without a hull, for
 /// every scheme variant tried (README, "Two-way coupled runs"). A fast settling
 /// (2/s) only holds the lattice while it lasts; a slow one (0.5/s over 24 s) lets the
 /// compaction happen in the hold and takes its energy out, so the tank after it is
-/// 30 times quieter (7e-6). Measured: plain peak 2.8e-4 over 8–16 s, settled peak
-/// 7.7e-6 over 24–40 s.
+/// 36 times quieter. Measured: plain peak 2.86e-4 over 8–16 s, settled peak 7.9e-6
+/// over 24–40 s (9.6e-5 after the fast settling of 4 s at 2/s in its place).
 #[test]
 fn a_slow_settling_lets_a_coarse_lattice_compact_before_the_run() {
     let (plain_peak, plain_sinking) = kinetic_peak_and_sinking(coarse_still_tank(None), 8.0, 16.0);
