@@ -306,7 +306,8 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
         layout,
         buoyancy,
     } = plan(case)?;
-    let rest = rest_run(case, out, resume, quiet, st.modes.len())?;
+    let mode_names: Vec<&str> = st.modes.iter().map(|m| m.name.as_str()).collect();
+    let rest = rest_run(case, out, resume, quiet, &mode_names)?;
     let mut setup = layout
         .build(&scheme, &st.modes, &st.modes, kinematics)
         .map_err(anyhow::Error::from)?;
@@ -436,18 +437,15 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
     });
     result?;
     // analysis of the whole record
-    let mut table = read_numeric_csv(&out.join("coupled.csv"))?;
+    let mut table = NumericCsv::read(&out.join("coupled.csv"))?;
     // the record from the release on
-    let first = table[0].partition_point(|&t| t < spec.release_time);
-    for c in table.iter_mut() {
-        c.drain(..first);
-    }
-    let t = &table[0];
+    table.drop_before(spec.release_time)?;
+    let t = table.column("time")?;
     let mut modes_out = Vec::new();
     let mut chart_series = Vec::new();
     let dofs = &structure.borrow().dofs;
-    for (r, d) in dofs.iter().enumerate() {
-        let q = &table[1 + 3 * r];
+    for d in dofs.iter() {
+        let q = table.column(&format!("q_{}", d.name))?;
         let dec = if d.held {
             None
         } else {
@@ -467,11 +465,12 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
             style: Style::Line,
         });
     }
-    let last = |c: usize| table[c].last().copied().unwrap_or(0.0);
-    let nm = dofs.len();
-    let energy_change = last(1 + 3 * nm) - e0;
-    let work_balance = last(2 + 3 * nm) + last(3 + 3 * nm) + last(4 + 3 * nm) - last(5 + 3 * nm)
-        + last(6 + 3 * nm);
+    let last =
+        |name: &str| -> Result<f64> { Ok(table.column(name)?.last().copied().unwrap_or(0.0)) };
+    let energy_change = last("energy")? - e0;
+    let work_balance = last("work_fluid")? + last("work_weight")? + last("work_external")?
+        - last("work_damping")?
+        + last("work_added_mass_correction")?;
     let report = CoupledSummary {
         modes: modes_out,
         weight: st.total_weight,
@@ -506,14 +505,14 @@ pub const REST_FOLDER: &str = "rest";
 
 /// With `coupled.rest_run`: runs the case's rest twin (every mode held) into
 /// `out/rest/`, or reuses a finished one when the run resumes, and returns the change of
-/// its forces since the release, smoothed ([`coupling::rest_force`]), for the `modes`
-/// modes of the case.
+/// its forces since the release, smoothed ([`coupling::rest_force`]), for the case's
+/// `modes` in their order (read from its `F_<mode>` columns).
 fn rest_run(
     case: &Case,
     out: &Path,
     resume: bool,
     quiet: bool,
-    modes: usize,
+    modes: &[&str],
 ) -> Result<Option<coupling::rest_force::RestForce>> {
     let Some(spec) = case.coupled.as_ref().filter(|s| s.rest_run) else {
         return Ok(None);
@@ -537,10 +536,13 @@ fn rest_run(
             dir.display()
         );
     }
-    let table = read_numeric_csv(&dir.join("coupled.csv"))?;
-    let forces: Vec<Vec<f64>> = (0..modes).map(|r| table[3 + 3 * r].clone()).collect();
+    let table = NumericCsv::read(&dir.join("coupled.csv"))?;
+    let forces = modes
+        .iter()
+        .map(|name| Ok(table.column(&format!("F_{name}"))?.to_vec()))
+        .collect::<Result<Vec<Vec<f64>>>>()?;
     let rest = coupling::rest_force::RestForce::new(
-        &table[0],
+        table.column("time")?,
         &forces,
         spec.release_time,
         spec.rest_window(),
@@ -596,17 +598,97 @@ pub(crate) fn decay_of_record(t: &[f64], q: &[f64], duration: f64) -> Option<Dec
     decay(t, q, 0.2 * duration, 0.05)
 }
 
-/// Columns of a numeric CSV with a header row.
-pub(crate) fn read_numeric_csv(path: &Path) -> Result<Vec<Vec<f64>>> {
-    let mut r =
-        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-    let n = r.headers()?.len();
-    let mut cols = vec![Vec::new(); n];
-    for rec in r.records() {
-        let rec = rec?;
-        for (k, v) in rec.iter().enumerate().take(n) {
-            cols[k].push(v.trim().parse::<f64>().unwrap_or(f64::NAN));
+/// A numeric CSV read by its header: the record of a coupled run (`coupled.csv`), whose
+/// columns are looked up by name so that a column added to the record cannot shift
+/// what an analysis reads.
+pub(crate) struct NumericCsv {
+    path: std::path::PathBuf,
+    headers: Vec<String>,
+    columns: Vec<Vec<f64>>,
+}
+
+impl NumericCsv {
+    /// Reads every column; a cell that is not a number is an error naming its row and
+    /// column (NaN written as `NaN` reads back as NaN).
+    pub(crate) fn read(path: &Path) -> Result<Self> {
+        let mut r =
+            csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+        let headers: Vec<String> = r.headers()?.iter().map(|h| h.trim().to_string()).collect();
+        let mut columns = vec![Vec::new(); headers.len()];
+        for (row, rec) in r.records().enumerate() {
+            let rec = rec.with_context(|| format!("reading {}", path.display()))?;
+            for (k, v) in rec.iter().enumerate().take(headers.len()) {
+                let value = v.trim().parse::<f64>().with_context(|| {
+                    format!(
+                        "{}: row {} of column {} is {v:?}, not a number",
+                        path.display(),
+                        row + 2,
+                        headers[k]
+                    )
+                })?;
+                columns[k].push(value);
+            }
         }
+        Ok(Self {
+            path: path.to_path_buf(),
+            headers,
+            columns,
+        })
     }
-    Ok(cols)
+
+    /// The column headed `name`, or an error naming the file and the column.
+    pub(crate) fn column(&self, name: &str) -> Result<&[f64]> {
+        self.headers
+            .iter()
+            .position(|h| h == name)
+            .map(|k| self.columns[k].as_slice())
+            .with_context(|| format!("{} has no column {name}", self.path.display()))
+    }
+
+    /// Drops the rows whose `time` is before `t0` (the hold before a release).
+    pub(crate) fn drop_before(&mut self, t0: f64) -> Result<()> {
+        let first = self.column("time")?.partition_point(|&t| t < t0);
+        for c in self.columns.iter_mut() {
+            c.drain(..first);
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::NumericCsv;
+
+    fn write(name: &str, text: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("hydroelastic-csv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    #[test]
+    fn columns_are_found_by_their_header_wherever_they_stand() {
+        let path = write(
+            "named.csv",
+            "time,q_heave,F_rest_heave,energy\n0.0,1.0,NaN,5\n0.5,2.0,3.5,6e-1\n1.0,3.0,4.5,7\n",
+        );
+        let mut t = NumericCsv::read(&path).unwrap();
+        assert_eq!(t.column("q_heave").unwrap(), &[1.0, 2.0, 3.0]);
+        assert_eq!(t.column("energy").unwrap(), &[5.0, 0.6, 7.0]);
+        assert!(t.column("F_rest_heave").unwrap()[0].is_nan());
+        t.drop_before(0.5).unwrap();
+        assert_eq!(t.column("time").unwrap(), &[0.5, 1.0]);
+        assert_eq!(t.column("F_rest_heave").unwrap(), &[3.5, 4.5]);
+        let missing = t.column("q_pitch").unwrap_err().to_string();
+        assert!(missing.contains("no column q_pitch"), "{missing}");
+    }
+
+    #[test]
+    fn a_cell_that_is_not_a_number_is_named_by_row_and_column() {
+        let path = write("bad.csv", "time,q_2VB\n0.0,1.0\n0.1,oops\n");
+        let err = format!("{:#}", NumericCsv::read(&path).err().unwrap());
+        assert!(err.contains("row 3 of column q_2VB"), "{err}");
+        assert!(err.contains("\"oops\""), "{err}");
+    }
 }

@@ -559,26 +559,16 @@ fn decay_against_forced(
         .iter()
         .find(|m| m.name == mode)
         .with_context(|| format!("the coupled run has no mode {mode}"))?;
-    // coupled.csv: time, then q, q̇, F of each mode in the summary's order
-    let column = 1 + 3 * summary
-        .modes
-        .iter()
-        .position(|m| m.name == mode)
-        .expect("found above");
-    let mut record = crate::commands::coupled::read_numeric_csv(&decay_dir.join("coupled.csv"))?;
-    let released = record[0].partition_point(|&t| t < spec.release_time);
-    for c in record.iter_mut() {
-        c.drain(..released);
-    }
-    let decay = crate::commands::coupled::decay_of_record(&record[0], &record[column], spec.duration)
+    let mut record = crate::commands::coupled::NumericCsv::read(&decay_dir.join("coupled.csv"))?;
+    record.drop_before(spec.release_time)?;
+    let q = record.column(&format!("q_{mode}"))?;
+    let decay = crate::commands::coupled::decay_of_record(record.column("time")?, q, spec.duration)
         .with_context(|| format!(
             "the free decay of {mode} shows fewer than three extremes above 5 % of the first: it is overdamped or the record is too short (see coupled.csv in {})",
             decay_dir.display()
         ))?;
     let omega = 2.0 * std::f64::consts::PI / decay.period;
-    let first_excursion = record[column]
-        .iter()
-        .fold(0.0f64, |m, q| m.max((q - decay.mean).abs()));
+    let first_excursion = q.iter().fold(0.0f64, |m, q| m.max((q - decay.mean).abs()));
 
     forced.modes = vec![mode.to_string()];
     forced.frequencies = vec![omega];
