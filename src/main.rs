@@ -5,6 +5,7 @@ mod builtin;
 mod case;
 mod commands;
 mod dry_modes;
+mod numeric_csv;
 mod plot;
 mod progress;
 mod radiation_case;

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::case::Case;
 use crate::dry_modes::analyse;
+use crate::numeric_csv::NumericCsv;
 use crate::plot::{Chart, Series, Style, write_chart};
 use crate::runner::{RunPlan, Runner, SavedDriver};
 use coupling::coupled::{Decay, decay};
@@ -596,99 +597,4 @@ pub(crate) fn with_error(value: f64, error: Option<f64>) -> String {
 /// over its last fifth, extremes down to 5 % of the first.
 pub(crate) fn decay_of_record(t: &[f64], q: &[f64], duration: f64) -> Option<Decay> {
     decay(t, q, 0.2 * duration, 0.05)
-}
-
-/// A numeric CSV read by its header: the record of a coupled run (`coupled.csv`), whose
-/// columns are looked up by name so that a column added to the record cannot shift
-/// what an analysis reads.
-pub(crate) struct NumericCsv {
-    path: std::path::PathBuf,
-    headers: Vec<String>,
-    columns: Vec<Vec<f64>>,
-}
-
-impl NumericCsv {
-    /// Reads every column; a cell that is not a number is an error naming its row and
-    /// column (NaN written as `NaN` reads back as NaN).
-    pub(crate) fn read(path: &Path) -> Result<Self> {
-        let mut r =
-            csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-        let headers: Vec<String> = r.headers()?.iter().map(|h| h.trim().to_string()).collect();
-        let mut columns = vec![Vec::new(); headers.len()];
-        for (row, rec) in r.records().enumerate() {
-            let rec = rec.with_context(|| format!("reading {}", path.display()))?;
-            for (k, v) in rec.iter().enumerate().take(headers.len()) {
-                let value = v.trim().parse::<f64>().with_context(|| {
-                    format!(
-                        "{}: row {} of column {} is {v:?}, not a number",
-                        path.display(),
-                        row + 2,
-                        headers[k]
-                    )
-                })?;
-                columns[k].push(value);
-            }
-        }
-        Ok(Self {
-            path: path.to_path_buf(),
-            headers,
-            columns,
-        })
-    }
-
-    /// The column headed `name`, or an error naming the file and the column.
-    pub(crate) fn column(&self, name: &str) -> Result<&[f64]> {
-        self.headers
-            .iter()
-            .position(|h| h == name)
-            .map(|k| self.columns[k].as_slice())
-            .with_context(|| format!("{} has no column {name}", self.path.display()))
-    }
-
-    /// Drops the rows whose `time` is before `t0` (the hold before a release).
-    pub(crate) fn drop_before(&mut self, t0: f64) -> Result<()> {
-        let first = self.column("time")?.partition_point(|&t| t < t0);
-        for c in self.columns.iter_mut() {
-            c.drain(..first);
-        }
-        Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::NumericCsv;
-
-    fn write(name: &str, text: &str) -> std::path::PathBuf {
-        let dir = std::env::temp_dir().join(format!("hydroelastic-csv-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join(name);
-        std::fs::write(&path, text).unwrap();
-        path
-    }
-
-    #[test]
-    fn columns_are_found_by_their_header_wherever_they_stand() {
-        let path = write(
-            "named.csv",
-            "time,q_heave,F_rest_heave,energy\n0.0,1.0,NaN,5\n0.5,2.0,3.5,6e-1\n1.0,3.0,4.5,7\n",
-        );
-        let mut t = NumericCsv::read(&path).unwrap();
-        assert_eq!(t.column("q_heave").unwrap(), &[1.0, 2.0, 3.0]);
-        assert_eq!(t.column("energy").unwrap(), &[5.0, 0.6, 7.0]);
-        assert!(t.column("F_rest_heave").unwrap()[0].is_nan());
-        t.drop_before(0.5).unwrap();
-        assert_eq!(t.column("time").unwrap(), &[0.5, 1.0]);
-        assert_eq!(t.column("F_rest_heave").unwrap(), &[3.5, 4.5]);
-        let missing = t.column("q_pitch").unwrap_err().to_string();
-        assert!(missing.contains("no column q_pitch"), "{missing}");
-    }
-
-    #[test]
-    fn a_cell_that_is_not_a_number_is_named_by_row_and_column() {
-        let path = write("bad.csv", "time,q_2VB\n0.0,1.0\n0.1,oops\n");
-        let err = format!("{:#}", NumericCsv::read(&path).err().unwrap());
-        assert!(err.contains("row 3 of column q_2VB"), "{err}");
-        assert!(err.contains("\"oops\""), "{err}");
-    }
 }

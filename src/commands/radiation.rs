@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::case::Case;
 use crate::commands::simulate::crossed;
+use crate::numeric_csv::NumericCsv;
 use crate::plot::{Chart, Series, Style, write_chart};
 use crate::radiation_case::RadiationCase;
 use crate::runner::{RunPlan, Runner, SavedDriver};
@@ -122,89 +123,79 @@ pub struct RestPowers {
     pub wall_compression: Option<f64>,
 }
 
-/// Means of energy.csv's power columns over `window`: α, laminar, diffusion and, where
-/// the file has them, the body's and the walls' compression.
-fn power_means(energy: &[Vec<f64>], window: (f64, f64)) -> Option<(Vec<f64>, Option<Vec<f64>>)> {
-    let means = window_means(energy, window, &[4, 5, 6])?;
-    // the compression columns, where energy.csv has them (runs since they were written)
-    let compression = (energy.first().is_some_and(|r| r.len() > 8))
-        .then(|| window_means(energy, window, &[7, 8]))
-        .flatten();
-    Some((means, compression))
+/// energy.csv's columns of the dissipative powers that every run has written.
+const DISSIPATION_COLUMNS: [&str; 3] = [
+    "artificial_viscosity",
+    "laminar_viscosity",
+    "density_diffusion",
+];
+
+/// energy.csv's columns of the boundary particles' compression power (absent from runs
+/// written before them).
+const COMPRESSION_COLUMNS: [&str; 2] = ["body_compression", "wall_compression"];
+
+/// The powers of energy.csv: α, laminar, diffusion, and where the file has them the
+/// body's and the walls' compression.
+type PowerMeans = (Vec<f64>, Option<Vec<f64>>);
+
+/// Means of energy.csv's power columns over `window`; `None` where no row lies in it.
+fn power_means(energy: &NumericCsv, window: (f64, f64)) -> Result<Option<PowerMeans>> {
+    let Some(means) = energy.window_means(window, &DISSIPATION_COLUMNS)? else {
+        return Ok(None);
+    };
+    let compression = if COMPRESSION_COLUMNS.iter().all(|c| energy.has_column(c)) {
+        energy.window_means(window, &COMPRESSION_COLUMNS)?
+    } else {
+        None
+    };
+    Ok(Some((means, compression)))
 }
 
 pub(crate) fn job_dir(out: &Path, job: &Job) -> PathBuf {
     out.join(job.folder())
 }
 
-/// The force history from the rows of `forces.csv` (time, q, q̇, one force per mode).
-fn history_from_rows(rows: &[Vec<f64>], path: &Path, modes: usize) -> Result<ForceHistory> {
-    let mut h = ForceHistory {
-        forces: vec![Vec::new(); modes],
-        ..Default::default()
-    };
-    for v in rows {
-        if v.len() < 3 + modes {
-            bail!(
-                "{}: a row has {} columns, expected {}",
-                path.display(),
-                v.len(),
-                3 + modes
-            );
-        }
-        h.t.push(v[0]);
-        h.q.push(v[1]);
-        for (s, f) in h.forces.iter_mut().enumerate() {
-            f.push(v[3 + s]);
-        }
-    }
-    Ok(h)
+/// The force history in a `forces.csv` (time, q, q̇, one force per mode), the forces
+/// in the order of `modes`; a mode without its column is an error naming it.
+fn history_from_table(table: &NumericCsv, modes: &[String]) -> Result<ForceHistory> {
+    Ok(ForceHistory {
+        t: table.column("time")?.to_vec(),
+        q: table.column("q")?.to_vec(),
+        forces: modes
+            .iter()
+            .map(|m| Ok(table.column(&force_column(m))?.to_vec()))
+            .collect::<Result<_>>()?,
+    })
+}
+
+/// The `forces.csv` column of the force projected on mode `name`.
+fn force_column(name: &str) -> String {
+    format!("F_{name}")
+}
+
+/// The `waves.csv` column of the probe `distance` wavelengths from the body.
+fn wave_column(distance: f64) -> String {
+    format!("eta_{distance}lambda")
 }
 
 /// The columns of `forces.csv`: time, q, q̇ and the force projected on each of the
 /// case's modes, in the case's order.
 fn force_header(rc: &RadiationCase) -> Vec<String> {
     let mut header = vec!["time".to_string(), "q".into(), "qdot".into()];
-    header.extend(rc.modes.iter().map(|m| format!("F_{}", m.name)));
+    header.extend(rc.modes.iter().map(|m| force_column(&m.name)));
     header
 }
 
-/// All rows of a CSV file of numbers.
-fn read_rows(path: &Path) -> Result<Vec<Vec<f64>>> {
-    let mut r =
-        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-    r.records()
-        .map(|rec| {
-            rec?.iter()
-                .map(|s| s.parse::<f64>().map_err(anyhow::Error::from))
-                .collect()
-        })
-        .collect()
-}
-
-/// Means over `window` of the given columns of `rows` (column 0 is time).
-fn window_means(rows: &[Vec<f64>], window: (f64, f64), cols: &[usize]) -> Option<Vec<f64>> {
-    let inside: Vec<&Vec<f64>> = rows
-        .iter()
-        .filter(|r| r[0] >= window.0 && r[0] <= window.1)
-        .collect();
-    (!inside.is_empty()).then(|| {
-        cols.iter()
-            .map(|&c| inside.iter().map(|r| r[c]).sum::<f64>() / inside.len() as f64)
-            .collect()
-    })
-}
-
-/// The energy budget of a finished job from the rows of its `forces.csv` and of its
-/// `energy.csv`.
+/// The energy budget of a finished job from its `forces.csv` (whose column of the
+/// forced mode's force is `forced`) and its `energy.csv`.
 fn energy_budget(
     run: &RadiationRun,
     dir: &Path,
-    forces: &[Vec<f64>],
-    forced: usize,
+    forces: &NumericCsv,
+    forced: &str,
     rest_dir: Option<&Path>,
 ) -> Result<EnergyBudget> {
-    let energy = read_rows(&dir.join("energy.csv"))?;
+    let energy = NumericCsv::read(&dir.join("energy.csv"))?;
     let period = run.job.period();
     // over whole periods: over a part period the buoyancy times the displacement since
     // the window opened would count as work
@@ -215,15 +206,22 @@ fn energy_budget(
         )
     })?;
     let (t0, t1) = window;
-    let inside: Vec<&Vec<f64>> = forces.iter().filter(|r| r[0] >= t0 && r[0] <= t1).collect();
+    let (time, qdot, force) = (
+        forces.column("time")?,
+        forces.column("qdot")?,
+        forces.column(forced)?,
+    );
+    let inside: Vec<usize> = (0..time.len())
+        .filter(|&k| time[k] >= t0 && time[k] <= t1)
+        .collect();
     // −F_r q̇_r integrated over the window by the trapezoidal rule, less the window's
     // mean force: a constant force (the buoyancy) does no work over whole periods, but
     // the window's ends fall between force samples, and F̄ Δq over that last sample
     // step is about 1 % of the default case's power
-    let mean_force = inside.iter().map(|r| r[3 + forced]).sum::<f64>() / inside.len().max(1) as f64;
+    let mean_force = inside.iter().map(|&k| force[k]).sum::<f64>() / inside.len().max(1) as f64;
     let power: Vec<(f64, f64)> = inside
         .iter()
-        .map(|r| (r[0], -(r[3 + forced] - mean_force) * r[2]))
+        .map(|&k| (time[k], -(force[k] - mean_force) * qdot[k]))
         .collect();
     let work: f64 = power
         .windows(2)
@@ -233,11 +231,11 @@ fn energy_budget(
         (Some(a), Some(b)) if b.0 > a.0 => b.0 - a.0,
         _ => bail!("{}: no rows in the steady window", dir.display()),
     };
-    let (means, compression) = power_means(&energy, window)
+    let (means, compression) = power_means(&energy, window)?
         .with_context(|| format!("{}: no energy rows in the steady window", dir.display()))?;
     let body_at_rest = match rest_dir.map(|d| d.join("energy.csv")) {
         Some(path) if path.exists() => {
-            let (m, c) = power_means(&read_rows(&path)?, window).with_context(|| {
+            let (m, c) = power_means(&NumericCsv::read(&path)?, window)?.with_context(|| {
                 format!("{}: no energy rows in the steady window", path.display())
             })?;
             Some(RestPowers {
@@ -251,10 +249,13 @@ fn energy_budget(
         _ => None,
     };
     let start = run.motion.start;
-    let at_rest = (start >= period)
-        .then(|| window_means(&energy, (start - period, start), &[4, 5, 6]))
-        .flatten()
-        .map(|m| m.iter().sum());
+    let at_rest = if start >= period {
+        energy
+            .window_means((start - period, start), &DISSIPATION_COLUMNS)?
+            .map(|m| m.iter().sum())
+    } else {
+        None
+    };
     Ok(EnergyBudget {
         body_power: work / span,
         artificial_viscosity: means[0],
@@ -267,13 +268,15 @@ fn energy_budget(
     })
 }
 
-fn read_waves(path: &Path, probes: usize) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
-    let rows = read_rows(path)?;
-    let t = rows.iter().map(|v| v[0]).collect();
-    let e = (0..probes)
-        .map(|k| rows.iter().map(|v| v[1 + k]).collect())
-        .collect();
-    Ok((t, e))
+/// The probes' elevations in `waves.csv`, in the order of `probes` (distances in
+/// wavelengths); a probe without its column is an error naming it.
+fn read_waves(path: &Path, probes: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
+    let table = NumericCsv::read(path)?;
+    let e = probes
+        .iter()
+        .map(|&d| Ok(table.column(&wave_column(d))?.to_vec()))
+        .collect::<Result<_>>()?;
+    Ok((table.column("time")?.to_vec(), e))
 }
 
 /// Marker written into a rest run's folder once it has run to its end: a [`RestDone`]
@@ -340,8 +343,8 @@ pub fn ensure_rest_run(
 
 /// The force history in `dir`'s `forces.csv`.
 fn read_force_history(rc: &RadiationCase, dir: &Path) -> Result<ForceHistory> {
-    let forces_csv = dir.join("forces.csv");
-    history_from_rows(&read_rows(&forces_csv)?, &forces_csv, rc.modes.len())
+    let names: Vec<String> = rc.modes.iter().map(|m| m.name.clone()).collect();
+    history_from_table(&NumericCsv::read(&dir.join("forces.csv"))?, &names)
 }
 
 /// What [`simulate_job`] reports.
@@ -391,25 +394,18 @@ fn simulate_job(
     let mut series = vec![("forces.csv", force_header(rc))];
     if !probes.is_empty() {
         let mut wh = vec!["time".to_string()];
-        wh.extend(probes.iter().map(|d| format!("eta_{d}lambda")));
+        wh.extend(probes.iter().map(|&d| wave_column(d)));
         series.push(("waves.csv", wh));
     }
     let energy_series = series.len();
     series.push((
         "energy.csv",
-        [
-            "time",
-            "kinetic",
-            "potential",
-            "elastic",
-            "artificial_viscosity",
-            "laminar_viscosity",
-            "density_diffusion",
-            "body_compression",
-            "wall_compression",
-        ]
-        .map(String::from)
-        .to_vec(),
+        ["time", "kinetic", "potential", "elastic"]
+            .into_iter()
+            .chain(DISSIPATION_COLUMNS)
+            .chain(COMPRESSION_COLUMNS)
+            .map(String::from)
+            .collect(),
     ));
     let scale = run.layout.symmetry_factor;
     let period = job.period();
@@ -554,9 +550,8 @@ fn analyse_job(
     let dir = job_dir(out, job);
     let names: Vec<String> = rc.modes.iter().map(|m| m.name.clone()).collect();
     let probes: Vec<f64> = rc.spec.wave_probes.clone();
-    let forces_csv = dir.join("forces.csv");
-    let force_rows = read_rows(&forces_csv)?;
-    let mut history = history_from_rows(&force_rows, &forces_csv, names.len())?;
+    let force_table = NumericCsv::read(&dir.join("forces.csv"))?;
+    let mut history = history_from_table(&force_table, &names)?;
     if let Some(rest) = rest {
         history = coupling::radiation::subtract_rest(&history, rest)
             .with_context(|| format!("{}: subtracting {}", job.folder(), job.rest_folder()))?;
@@ -568,18 +563,17 @@ fn analyse_job(
     } else {
         wave_readings(run, rc, &dir, &probes)?
     };
-    let forced = names
-        .iter()
-        .position(|m| *m == job.mode)
-        .context("the forced mode is not among the case's modes")?;
+    if !names.contains(&job.mode) {
+        bail!("the forced mode {} is not among the case's modes", job.mode);
+    }
     // every run writes energy.csv; jobs from before it was written have none
     let energy = if dir.join("energy.csv").exists() {
         let rest_dir = rest.map(|_| out.join(job.rest_folder()));
         Some(energy_budget(
             run,
             &dir,
-            &force_rows,
-            forced,
+            &force_table,
+            &force_column(&job.mode),
             rest_dir.as_deref(),
         )?)
     } else {
@@ -845,7 +839,7 @@ fn wave_readings(
     dir: &Path,
     probes: &[f64],
 ) -> Result<Vec<WaveReading>> {
-    let (t, e) = read_waves(&dir.join("waves.csv"), probes.len())?;
+    let (t, e) = read_waves(&dir.join("waves.csv"), probes)?;
     let (t0, t1) = run.steady;
     let omega = run.job.omega;
     let g = rc.scheme.gravity;
