@@ -1773,6 +1773,26 @@ pub fn check(case: &Case) -> Result<()> {
 mod tests {
     use super::*;
 
+    /// A finished job's record read back from `result.json` must compare equal to the
+    /// case that wrote it, or `sweep` refuses its own finished jobs: dx = draft/3 of the
+    /// coarse barge (1.8583333333333334) read back as 1.8583333333333336 before
+    /// serde_json's `float_roundtrip` parsing was turned on.
+    #[test]
+    fn a_recorded_scheme_reads_back_equal_to_the_case() {
+        let scheme = fluid_sph::SchemeSpec::with_dx(5.575 / 3.0);
+        let now = serde_json::to_value(&scheme).unwrap();
+        let text = serde_json::to_string_pretty(&now).unwrap();
+        let then: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(first_difference(&then, &now, "fluid"), None);
+        // and a real change is still seen, by its key
+        let mut changed = scheme.clone();
+        changed.dx = f64::from_bits(scheme.dx.to_bits() + 1);
+        let (key, _, _) =
+            first_difference(&then, &serde_json::to_value(&changed).unwrap(), "fluid")
+                .expect("a one-ulp change of dx is a change");
+        assert_eq!(key, "fluid.dx");
+    }
+
     /// The 3-D estimate at h = 2 dx against the coarse barge's measured rate with mDBC
     /// at 2 dx (1.83e5 particle-steps/s on 2 cores; README, "The barge, coarse"): the
     /// flat 8e5 of the 1.3 dx bench was 4.4 times too fast there.
