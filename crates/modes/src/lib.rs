@@ -22,6 +22,6 @@ pub use displacement::{DisplacementModel, ModalBasis, project_forces};
 pub use free_free::{FreeFreeShape, free_free_beta_l, free_free_omega};
 pub use generalised::{PointMass, generalised_mass, generalised_stiffness, restoring_matrix};
 pub use hermite::HermiteShape;
-pub use mode::{Mode, ModeKind, Normalisation};
+pub use mode::{Mode, ModeKind, Normalisation, Parity};
 pub use polynomial::{Polynomial, PolynomialFit, fit_polynomial};
 pub use shape::Shape;

@@ -14,6 +14,16 @@ pub enum ModeKind {
     Elastic,
 }
 
+/// A mode shape's fore-aft symmetry about the girder's midpoint, x = L/2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Parity {
+    /// w(L − x) = w(x): heave, 2VB, 4VB of a beam symmetric fore and aft.
+    Even,
+    /// w(L − x) = −w(x): pitch about midship, 3VB, 5VB.
+    Odd,
+}
+
 /// How mode shapes are scaled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
@@ -109,6 +119,33 @@ impl Mode {
         }
     }
 
+    /// The shape's parity about midship, judged at 201 points: even or odd where
+    /// w(L − x) ∓ w(x) stays within `tolerance` of the largest |w| everywhere, `None`
+    /// where it is neither (pitch about another point, a beam of uneven mass). On a hull
+    /// symmetric fore and aft, a force of one parity does no work on a motion of the
+    /// other, so the couplings between an even and an odd mode vanish.
+    pub fn parity(&self, tolerance: f64) -> Option<Parity> {
+        let peak = self.max_abs_shape();
+        if peak == 0.0 {
+            return None;
+        }
+        let worst = |sign: f64| {
+            (0..=100)
+                .map(|i| {
+                    let x = self.length * i as f64 / 200.0;
+                    (self.shape.w(self.length - x) - sign * self.shape.w(x)).abs()
+                })
+                .fold(0.0, f64::max)
+        };
+        if worst(1.0) <= tolerance * peak {
+            Some(Parity::Even)
+        } else if worst(-1.0) <= tolerance * peak {
+            Some(Parity::Odd)
+        } else {
+            None
+        }
+    }
+
     fn max_abs_shape(&self) -> f64 {
         (0..=200)
             .map(|i| self.shape.w(self.length * i as f64 / 200.0).abs())
@@ -160,6 +197,28 @@ mod tests {
     use super::*;
     use crate::free_free::FreeFreeShape;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn parity_tells_even_from_odd_modes_and_finds_neither_off_midship() {
+        let elastic = |n| {
+            Mode::new(
+                "vb",
+                ModeKind::Elastic,
+                120.0,
+                Shape::FreeFree(FreeFreeShape::new(n, 120.0)),
+            )
+        };
+        assert_eq!(Mode::heave(120.0).parity(1e-9), Some(Parity::Even));
+        assert_eq!(Mode::pitch(120.0, 60.0).parity(1e-9), Some(Parity::Odd));
+        assert_eq!(elastic(1).parity(1e-9), Some(Parity::Even)); // 2VB
+        assert_eq!(elastic(2).parity(1e-9), Some(Parity::Odd)); // 3VB
+        assert_eq!(elastic(3).parity(1e-9), Some(Parity::Even)); // 4VB
+        // pitch about a point 1 m aft of midship: the shape is x - 59, so
+        // w(L - x) + w(x) = 2 m everywhere against a largest |w| of 61 m (3.3 %)
+        let off = Mode::pitch(120.0, 59.0);
+        assert_eq!(off.parity(1e-2), None);
+        assert_eq!(off.parity(0.05), Some(Parity::Odd));
+    }
 
     #[test]
     fn pitch_is_unit_at_the_bow_and_zero_at_the_pivot() {
