@@ -13,6 +13,7 @@ pub mod forcing;
 pub mod fourier;
 pub mod geometry;
 pub mod modal;
+pub mod pair_checks;
 pub mod phase_average;
 pub mod radiation;
 pub mod reference;
