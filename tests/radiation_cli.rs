@@ -34,6 +34,13 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
         lines.next().unwrap(),
         "mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread,past_reflections"
     );
+    // one mode, so no pair to check: the symmetry and reciprocity table is its header
+    assert_eq!(
+        std::fs::read_to_string(out.join("pair_checks.csv"))
+            .unwrap()
+            .trim(),
+        "omega,mode_r,mode_s,check,added_mass,damping,added_mass_spread,damping_spread,criterion,met"
+    );
     let row: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(&row[..2], &["heave", "heave"]);
     // the default's window closes before the reflections are back

@@ -1133,9 +1133,22 @@ pub fn sweep(
     coupling::wamit::write(&out.join("coefficients.1"), &rows, &wm, rc.density)
         .map_err(anyhow::Error::from)?;
     plot_coefficients(out, &rows, &reference)?;
+    // the box hull is symmetric fore and aft: the modes' parity says which couplings
+    // vanish, to 1 % of a mode's largest deflection (a fitted mode's residual is 1e-3)
+    let checks = coupling::pair_checks::pair_checks(&rows, |name| {
+        rc.modes
+            .iter()
+            .find(|m| m.name == name)
+            .and_then(|m| m.parity(0.01))
+    });
+    coupling::pair_checks::write_csv(&out.join("pair_checks.csv"), &checks)
+        .map_err(anyhow::Error::from)?;
     if !quiet {
+        for c in &checks {
+            println!("{}", coupling::pair_checks::describe(c));
+        }
         println!(
-            "wrote coefficients.csv, coefficients.1 and plots/ to {}",
+            "wrote coefficients.csv, coefficients.1, pair_checks.csv and plots/ to {}",
             out.display()
         );
     }
