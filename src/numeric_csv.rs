@@ -59,6 +59,14 @@ impl NumericCsv {
         self.headers.iter().any(|h| h == name)
     }
 
+    /// The indices of the rows whose `time` lies in `window` (ends included).
+    pub(crate) fn rows_within(&self, window: (f64, f64)) -> Result<Vec<usize>> {
+        let time = self.column("time")?;
+        Ok((0..time.len())
+            .filter(|&k| time[k] >= window.0 && time[k] <= window.1)
+            .collect())
+    }
+
     /// The means of the named columns over the rows whose `time` lies in `window`
     /// (ends included); `None` where no row does.
     pub(crate) fn window_means(
@@ -66,10 +74,7 @@ impl NumericCsv {
         window: (f64, f64),
         names: &[&str],
     ) -> Result<Option<Vec<f64>>> {
-        let time = self.column("time")?;
-        let inside: Vec<usize> = (0..time.len())
-            .filter(|&k| time[k] >= window.0 && time[k] <= window.1)
-            .collect();
+        let inside = self.rows_within(window)?;
         if inside.is_empty() {
             return Ok(None);
         }

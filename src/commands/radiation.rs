@@ -156,14 +156,15 @@ pub(crate) fn job_dir(out: &Path, job: &Job) -> PathBuf {
 }
 
 /// The force history in a `forces.csv` (time, q, q̇, one force per mode), the forces
-/// in the order of `modes`; a mode without its column is an error naming it.
-fn history_from_table(table: &NumericCsv, modes: &[String]) -> Result<ForceHistory> {
+/// in the order of the case's modes; a mode without its column is an error naming it.
+fn history_from_table(table: &NumericCsv, rc: &RadiationCase) -> Result<ForceHistory> {
     Ok(ForceHistory {
         t: table.column("time")?.to_vec(),
         q: table.column("q")?.to_vec(),
-        forces: modes
+        forces: rc
+            .modes
             .iter()
-            .map(|m| Ok(table.column(&force_column(m))?.to_vec()))
+            .map(|m| Ok(table.column(&force_column(&m.name))?.to_vec()))
             .collect::<Result<_>>()?,
     })
 }
@@ -205,15 +206,12 @@ fn energy_budget(
             dir.display()
         )
     })?;
-    let (t0, t1) = window;
     let (time, qdot, force) = (
         forces.column("time")?,
         forces.column("qdot")?,
         forces.column(forced)?,
     );
-    let inside: Vec<usize> = (0..time.len())
-        .filter(|&k| time[k] >= t0 && time[k] <= t1)
-        .collect();
+    let inside = forces.rows_within(window)?;
     // −F_r q̇_r integrated over the window by the trapezoidal rule, less the window's
     // mean force: a constant force (the buoyancy) does no work over whole periods, but
     // the window's ends fall between force samples, and F̄ Δq over that last sample
@@ -343,8 +341,7 @@ pub fn ensure_rest_run(
 
 /// The force history in `dir`'s `forces.csv`.
 fn read_force_history(rc: &RadiationCase, dir: &Path) -> Result<ForceHistory> {
-    let names: Vec<String> = rc.modes.iter().map(|m| m.name.clone()).collect();
-    history_from_table(&NumericCsv::read(&dir.join("forces.csv"))?, &names)
+    history_from_table(&NumericCsv::read(&dir.join("forces.csv"))?, rc)
 }
 
 /// What [`simulate_job`] reports.
@@ -551,7 +548,7 @@ fn analyse_job(
     let names: Vec<String> = rc.modes.iter().map(|m| m.name.clone()).collect();
     let probes: Vec<f64> = rc.spec.wave_probes.clone();
     let force_table = NumericCsv::read(&dir.join("forces.csv"))?;
-    let mut history = history_from_table(&force_table, &names)?;
+    let mut history = history_from_table(&force_table, rc)?;
     if let Some(rest) = rest {
         history = coupling::radiation::subtract_rest(&history, rest)
             .with_context(|| format!("{}: subtracting {}", job.folder(), job.rest_folder()))?;

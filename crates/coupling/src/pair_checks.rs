@@ -165,21 +165,11 @@ pub const CSV_HEADER: [&str; 10] = [
 /// Writes the checks as CSV, a row each under [`CSV_HEADER`] (the header alone where
 /// the table has no pair to check, as a sweep of one mode).
 pub fn write_csv(path: &Path, checks: &[PairCheck]) -> Result<(), CouplingError> {
-    let io = |e: csv::Error| CouplingError::Io(format!("{}: {e}", path.display()));
-    let mut w = csv::WriterBuilder::new()
-        .has_headers(false)
-        .from_path(path)
-        .map_err(io)?;
-    w.write_record(CSV_HEADER).map_err(io)?;
-    for c in checks {
-        w.serialize(c).map_err(io)?;
-    }
-    w.flush()
-        .map_err(|e| CouplingError::Io(format!("{}: {e}", path.display())))
+    crate::table::write_rows(path, Some(&CSV_HEADER), checks)
 }
 
-/// A line of text for a check: "heave–2VB at ω = 1.2: A_rs and A_sr 15.1 % apart
-/// (window spread 24.3 %; criterion 10 %): not met".
+/// A line of text for a check: "ω = 1.2: A_heave,2VB and A_2VB,heave are 15.2 % apart
+/// (window spread 24.8 %; criterion 10 %): not met".
 pub fn describe(c: &PairCheck) -> String {
     let what = match c.check {
         CheckKind::Symmetry => format!(

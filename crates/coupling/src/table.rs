@@ -35,8 +35,24 @@ pub struct Coefficient {
 
 /// Writes a table.
 pub fn write_csv(path: &Path, rows: &[Coefficient]) -> Result<(), CouplingError> {
+    write_rows(path, None, rows)
+}
+
+/// Writes `rows` as CSV, a row each, under `header` where given (then written even
+/// for no rows) and otherwise under the header serde derives from the first row.
+pub(crate) fn write_rows<T: Serialize>(
+    path: &Path,
+    header: Option<&[&str]>,
+    rows: &[T],
+) -> Result<(), CouplingError> {
     let io = |e: csv::Error| CouplingError::Io(format!("{}: {e}", path.display()));
-    let mut w = csv::Writer::from_path(path).map_err(io)?;
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(header.is_none())
+        .from_path(path)
+        .map_err(io)?;
+    if let Some(header) = header {
+        w.write_record(header).map_err(io)?;
+    }
     for r in rows {
         w.serialize(r).map_err(io)?;
     }
