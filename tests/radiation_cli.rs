@@ -114,6 +114,25 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
         (mean_b / b - 1.0).abs() < 1e-9,
         "windows' mean B {mean_b}, B {b}"
     );
+    // the table beside the case's reference (the rectangle's potential flow, whose ω'
+    // = 0.8 is printed 2.505674 rad/s against the case's 2.5057)
+    let comparison = std::fs::read_to_string(out.join("reference_comparison.csv")).unwrap();
+    let mut cl = comparison.lines();
+    assert_eq!(
+        cl.next().unwrap(),
+        "omega,mode_r,mode_s,added_mass,reference_added_mass,added_mass_ratio,\
+         added_mass_error,damping,reference_damping,damping_ratio,damping_error"
+    );
+    let c: Vec<&str> = cl.next().unwrap().split(',').collect();
+    assert_eq!(&c[1..3], &["heave", "heave"]);
+    let field = |i: usize| c[i].parse::<f64>().unwrap();
+    assert_eq!(field(3), a);
+    assert_eq!(field(4), 1650.0);
+    assert!((field(5) - a / 1650.0).abs() < 1e-12, "{c:?}");
+    assert!((field(6) - (a - 1650.0) / 1650.0).abs() < 1e-12, "{c:?}");
+    assert_eq!(field(8), 1334.2712);
+    assert!((field(9) - b / 1334.2712).abs() < 1e-12, "{c:?}");
+    assert_eq!(cl.next(), None);
     assert!(out.join("coefficients.1").exists());
     assert!(out.join("plots/B_heave_heave.png").exists());
     assert!(out.join("heave-w2.5057/forces.csv").exists());

@@ -1140,12 +1140,38 @@ pub fn sweep(
     });
     coupling::pair_checks::write_csv(&out.join("pair_checks.csv"), &checks)
         .map_err(anyhow::Error::from)?;
+    // the table against the case's [reference], where it has one
+    let comparisons = coupling::reference_comparison::compare(&rows, &reference);
+    if case.reference.is_some() {
+        coupling::reference_comparison::write_csv(
+            &out.join("reference_comparison.csv"),
+            &comparisons,
+        )
+        .map_err(anyhow::Error::from)?;
+    }
     if !quiet {
         for c in &checks {
             println!("{}", coupling::pair_checks::describe(c));
         }
+        for c in comparisons.iter().filter(|c| c.significant) {
+            println!("{}", coupling::reference_comparison::describe(c));
+        }
+        if case.reference.is_some() && comparisons.len() < rows.len() {
+            println!(
+                "{} of {} coefficients have no reference row at their frequency (to {:e} of ω) \
+                 and are not compared",
+                rows.len() - comparisons.len(),
+                rows.len(),
+                coupling::reference_comparison::FREQUENCY_TOLERANCE
+            );
+        }
         println!(
-            "wrote coefficients.csv, coefficients.1, pair_checks.csv and plots/ to {}",
+            "wrote coefficients.csv, coefficients.1, pair_checks.csv{} and plots/ to {}",
+            if case.reference.is_some() {
+                ", reference_comparison.csv"
+            } else {
+                ""
+            },
             out.display()
         );
     }

@@ -17,6 +17,7 @@ pub mod pair_checks;
 pub mod phase_average;
 pub mod radiation;
 pub mod reference;
+pub mod reference_comparison;
 pub mod rest_force;
 pub mod table;
 pub mod wamit;

@@ -169,7 +169,9 @@ pub fn write_csv(path: &Path, checks: &[PairCheck]) -> Result<(), CouplingError>
 }
 
 /// A line of text for a check: "ω = 1.2: A_heave,2VB and A_2VB,heave are 15.2 % apart
-/// (window spread 24.8 %; criterion 10 %): not met".
+/// (window spread 24.8 %; criterion 10 %): not met". A check met by its mean with a
+/// spread larger than the criterion says so: it is met inside the windows' noise, not
+/// resolved.
 pub fn describe(c: &PairCheck) -> String {
     let what = match c.check {
         CheckKind::Symmetry => format!(
@@ -190,7 +192,11 @@ pub fn describe(c: &PairCheck) -> String {
         c.omega,
         100.0 * c.added_mass_spread,
         100.0 * c.criterion,
-        if c.met { "met" } else { "not met" }
+        match (c.met, c.added_mass_spread > c.criterion) {
+            (true, false) => "met",
+            (true, true) => "met by its mean, inside a spread larger than the criterion",
+            (false, _) => "not met",
+        }
     )
 }
 
@@ -293,5 +299,16 @@ mod tests {
         assert_eq!(checks.len(), 1);
         assert_eq!(checks[0].check, CheckKind::Reciprocity);
         assert!(checks[0].added_mass == 0.0 && checks[0].met);
+        assert!(describe(&checks[0]).ends_with("): met"));
+        // met by the mean, but the windows scatter more than the criterion
+        let noisy = PairCheck {
+            added_mass_spread: 0.15,
+            ..checks[0].clone()
+        };
+        let line = describe(&noisy);
+        assert!(
+            line.ends_with("met by its mean, inside a spread larger than the criterion"),
+            "{line}"
+        );
     }
 }
