@@ -75,20 +75,21 @@ pub fn compare(measured: &[Coefficient], reference: &[Coefficient]) -> Vec<Compa
                 && (c.omega - omega).abs() <= FREQUENCY_TOLERANCE * omega.abs()
         })
     };
-    let scaled = |x: f64, reference: f64, rr: Option<f64>, ss: Option<f64>| {
-        let scale = (rr? * ss?).abs().sqrt();
-        (scale > 0.0).then(|| (x - reference) / scale)
-    };
     measured
         .iter()
         .filter_map(|m| {
             let r = find(m.omega, &m.mode_r, &m.mode_s)?;
             let rr = find(m.omega, &m.mode_r, &m.mode_r);
             let ss = find(m.omega, &m.mode_s, &m.mode_s);
+            // the reference's √(|X_rr X_ss|) of one coefficient (added mass or damping)
+            let scale = |x: fn(&Coefficient) -> f64| {
+                let scale = (x(rr?) * x(ss?)).abs().sqrt();
+                (scale > 0.0).then_some(scale)
+            };
+            let error = |x: fn(&Coefficient) -> f64| scale(x).map(|s| (x(m) - x(r)) / s);
             let significant = m.mode_r == m.mode_s
-                || matches!((rr, ss), (Some(rr), Some(ss))
-                    if r.added_mass.abs()
-                        >= SIGNIFICANT_COUPLING * (rr.added_mass * ss.added_mass).abs().sqrt());
+                || scale(|c| c.added_mass)
+                    .is_some_and(|s| r.added_mass.abs() >= SIGNIFICANT_COUPLING * s);
             Some(Comparison {
                 omega: m.omega,
                 mode_r: m.mode_r.clone(),
@@ -96,21 +97,11 @@ pub fn compare(measured: &[Coefficient], reference: &[Coefficient]) -> Vec<Compa
                 added_mass: m.added_mass,
                 reference_added_mass: r.added_mass,
                 added_mass_ratio: m.added_mass / r.added_mass,
-                added_mass_error: scaled(
-                    m.added_mass,
-                    r.added_mass,
-                    rr.map(|c| c.added_mass),
-                    ss.map(|c| c.added_mass),
-                ),
+                added_mass_error: error(|c| c.added_mass),
                 damping: m.damping,
                 reference_damping: r.damping,
                 damping_ratio: m.damping / r.damping,
-                damping_error: scaled(
-                    m.damping,
-                    r.damping,
-                    rr.map(|c| c.damping),
-                    ss.map(|c| c.damping),
-                ),
+                damping_error: error(|c| c.damping),
                 significant,
             })
         })
