@@ -143,9 +143,27 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
         .output()
         .unwrap());
     assert!(second.contains("0 to run"), "{second}");
+    assert!(
+        second.contains("A_heave,heave = ") && second.contains("against the reference's 1.650e3"),
+        "{second}"
+    );
     assert_eq!(
         std::fs::read_to_string(out.join("coefficients.csv")).unwrap(),
         csv
+    );
+    // `run` of the same job from the case file reads it back and sets it beside the
+    // reference too
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let one = ok(&common::bin()
+        .args(["run", "--mode", "heave", "--omega", "2.5057"])
+        .arg(root.join("cases/default.toml"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap());
+    assert!(
+        one.contains("finished before") && one.contains("against the reference's 1.650e3"),
+        "{one}"
     );
 }
 

@@ -971,18 +971,36 @@ pub fn run_one(
 ) -> Result<JobReport> {
     let rc = RadiationCase::from_case(case)?;
     let job = rc.job(mode, omega)?;
-    if rerun || !job_dir(out, &job).join("result.json").exists() {
-        return run_job(&rc, &job, out, resume && !rerun, quiet);
-    }
-    let report = finished_report(&rc, &job, out)?;
+    // read (and check against the hull) before the job runs, not after it
+    let reference = load_reference(case, &rc, &wamit_modes_of(&rc))?;
+    let report = if rerun || !job_dir(out, &job).join("result.json").exists() {
+        run_job(&rc, &job, out, resume && !rerun, quiet)?
+    } else {
+        let report = finished_report(&rc, &job, out)?;
+        if !quiet {
+            println!(
+                "{}: finished before, read back from its result.json (--rerun simulates it again)",
+                job.folder()
+            );
+            print_report(&report);
+        }
+        report
+    };
     if !quiet {
-        println!(
-            "{}: finished before, read back from its result.json (--rerun simulates it again)",
-            job.folder()
-        );
-        print_report(&report);
+        print_comparisons(&coupling::reference_comparison::compare(
+            &report.result.coefficients,
+            &reference,
+        ));
     }
     Ok(report)
+}
+
+/// Prints a line for each diagonal term and each coupling that does not vanish in the
+/// reference (the others are judged by the pair checks).
+fn print_comparisons(comparisons: &[coupling::reference_comparison::Comparison]) {
+    for c in comparisons.iter().filter(|c| c.significant) {
+        println!("{}", coupling::reference_comparison::describe(c));
+    }
 }
 
 /// `hydroelastic sweep`: every job (finished ones are read back), then the tables and
@@ -1153,9 +1171,7 @@ pub fn sweep(
         for c in &checks {
             println!("{}", coupling::pair_checks::describe(c));
         }
-        for c in comparisons.iter().filter(|c| c.significant) {
-            println!("{}", coupling::reference_comparison::describe(c));
-        }
+        print_comparisons(&comparisons);
         if case.reference.is_some() && comparisons.len() < rows.len() {
             println!(
                 "{} of {} coefficients have no reference row at their frequency (to {:e} of ω) \
