@@ -291,10 +291,35 @@ struct RestDone {
     hull: Option<serde_json::Value>,
 }
 
+/// Refuses the finished rest run of `job`'s frequency in `out` where it ran another
+/// tank, scheme or hull than the case now gives, naming the key. The mode it was run
+/// for does not count: the body is at rest, so one rest run serves every mode at its
+/// frequency (a sweep runs it once, for the first of them).
+fn check_rest_run(rc: &RadiationCase, job: &Job, out: &Path) -> Result<()> {
+    let done = out.join(job.rest_folder()).join(REST_DONE);
+    let text =
+        std::fs::read_to_string(&done).with_context(|| format!("reading {}", done.display()))?;
+    if let Ok(mut was) = serde_json::from_str::<RestDone>(&text) {
+        let rest = job.at_rest();
+        was.job.mode.clone_from(&rest.mode);
+        if let Some((key, then, now)) =
+            settings_change(rc, &was.job, &rest, Some(&was.scheme), was.hull.as_ref())?
+        {
+            bail!(
+                "{} in {} ran with {key} = {then} where the case now gives {now}; remove \
+                 that folder to run it again, or give the changed case another --out",
+                job.rest_folder(),
+                out.display()
+            );
+        }
+    }
+    Ok(())
+}
+
 /// The body-at-rest companion run of `job`'s frequency (`radiation.rest_run`): run (or
 /// resumed) into `rest-w<omega>` under `out` unless it has finished before, and its
-/// force history read back; a finished one that ran another job or scheme than the case
-/// now gives is refused, naming the key.
+/// force history read back; a finished one that ran another tank or scheme than the
+/// case now gives is refused ([`check_rest_run`]).
 pub fn ensure_rest_run(
     rc: &RadiationCase,
     job: &Job,
@@ -305,19 +330,7 @@ pub fn ensure_rest_run(
     let rest = job.at_rest();
     let done = dir.join(REST_DONE);
     if done.exists() {
-        let text = std::fs::read_to_string(&done)
-            .with_context(|| format!("reading {}", done.display()))?;
-        if let Ok(was) = serde_json::from_str::<RestDone>(&text)
-            && let Some((key, then, now)) =
-                settings_change(rc, &was.job, &rest, Some(&was.scheme), was.hull.as_ref())?
-        {
-            bail!(
-                "{} in {} ran with {key} = {then} where the case now gives {now}; remove \
-                 that folder to run it again, or give the changed case another --out",
-                job.rest_folder(),
-                out.display()
-            );
-        }
+        check_rest_run(rc, job, out)?;
     } else {
         let run = rc.run_for(&rest)?;
         let resume = dir.join(crate::runner::CHECKPOINT).exists();
@@ -808,6 +821,7 @@ fn reanalyse_job(rc: &RadiationCase, job: &Job, out: &Path) -> Result<JobReport>
                 job.rest_folder()
             );
         }
+        check_rest_run(rc, job, out).map_err(|e| anyhow::anyhow!("--reanalyse: {folder}: {e}"))?;
         Some(read_force_history(rc, &dir)?)
     } else {
         None
@@ -1824,6 +1838,49 @@ pub fn check(case: &Case) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// One rest run serves every mode at its frequency: a sweep runs it for the first
+    /// mode, and the other modes' jobs must take it (they were refused for its mode
+    /// before), while a rest run of another tank is still refused, by its key.
+    #[test]
+    fn a_rest_run_serves_every_mode_at_its_frequency_but_not_another_tank() {
+        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(root.join("cases/barge-coarse.toml")).unwrap();
+        let text = text
+            .split("[reference]")
+            .next()
+            .unwrap()
+            .replace("modes = [", "rest_run = true\nmodes = [");
+        let case = Case::parse(&text).unwrap();
+        let rc = RadiationCase::from_case(&case).unwrap();
+        let jobs = rc.jobs();
+        let (heave, bending) = (
+            jobs.iter().find(|j| j.mode == "heave").unwrap(),
+            jobs.iter().find(|j| j.mode == "2VB").unwrap(),
+        );
+        assert_eq!(heave.rest_folder(), bending.rest_folder());
+        let out = std::env::temp_dir().join(format!("rest-record-{}", std::process::id()));
+        let dir = out.join(heave.rest_folder());
+        std::fs::create_dir_all(&dir).unwrap();
+        let record = RestDone {
+            job: heave.at_rest(),
+            scheme: scheme_record(&rc).unwrap(),
+            hull: Some(hull_record(&rc).unwrap()),
+        };
+        std::fs::write(
+            dir.join(REST_DONE),
+            serde_json::to_string_pretty(&record).unwrap(),
+        )
+        .unwrap();
+        check_rest_run(&rc, heave, &out).unwrap();
+        check_rest_run(&rc, bending, &out).unwrap();
+        let deeper = Case::parse(&text.replace("depth = 15.0", "depth = 16.0")).unwrap();
+        let deeper = RadiationCase::from_case(&deeper).unwrap();
+        let job = deeper.jobs().into_iter().find(|j| j.mode == "2VB").unwrap();
+        let e = check_rest_run(&deeper, &job, &out).unwrap_err().to_string();
+        assert!(e.contains("tank.depth = 15"), "{e}");
+        std::fs::remove_dir_all(&out).ok();
+    }
 
     /// A finished job's record read back from `result.json` must compare equal to the
     /// case that wrote it, or `sweep` refuses its own finished jobs: dx = draft/3 of the
