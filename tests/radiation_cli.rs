@@ -39,7 +39,8 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
         std::fs::read_to_string(out.join("pair_checks.csv"))
             .unwrap()
             .trim(),
-        "omega,mode_r,mode_s,check,added_mass,damping,added_mass_spread,damping_spread,criterion,met"
+        "omega,mode_r,mode_s,check,added_mass,damping,added_mass_spread,damping_spread,\
+         added_mass_of_diagonals,damping_of_diagonals,criterion,met"
     );
     let row: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(&row[..2], &["heave", "heave"]);

@@ -46,6 +46,14 @@ pub struct PairCheck {
     pub added_mass_spread: f64,
     /// The dampings' window spread on the same scale.
     pub damping_spread: f64,
+    /// The added masses' disagreement on the scale of the matrix, √(|A_rr A_ss|): for
+    /// symmetry the measure itself, for reciprocity |A_rs − A_sr| / √(|A_rr A_ss|). A
+    /// coupling much smaller than the diagonal terms can be far from reciprocal by the
+    /// pair's own mean while the matrix is close to symmetric; this says which (empty
+    /// where the table lacks a diagonal term).
+    pub added_mass_of_diagonals: Option<f64>,
+    /// The dampings' disagreement on the scale √(|B_rr B_ss|).
+    pub damping_of_diagonals: Option<f64>,
     /// The criterion the added mass is held to (0.02 or 0.10).
     pub criterion: f64,
     /// Whether the added mass meets it.
@@ -109,6 +117,8 @@ pub fn pair_checks(
                             damping: c.damping.abs() / scale_b,
                             added_mass_spread: c.added_mass_spread / scale_a,
                             damping_spread: c.damping_spread / scale_b,
+                            added_mass_of_diagonals: Some(added_mass),
+                            damping_of_diagonals: Some(c.damping.abs() / scale_b),
                             criterion: SYMMETRY_CRITERION,
                             met: added_mass <= SYMMETRY_CRITERION,
                         });
@@ -119,6 +129,11 @@ pub fn pair_checks(
                         0.5 * (sx + sy) / (0.5 * (x.abs() + y.abs()))
                     };
                     let added_mass = gap(a.added_mass, b.added_mass);
+                    let (rr, ss) = (find(omega, r, r), find(omega, s, s));
+                    let of_diagonals = |x: fn(&Coefficient) -> f64| {
+                        let scale = (x(rr?) * x(ss?)).abs().sqrt();
+                        Some((x(a) - x(b)).abs() / scale)
+                    };
                     checks.push(PairCheck {
                         omega,
                         mode_r: r.to_string(),
@@ -138,6 +153,8 @@ pub fn pair_checks(
                             a.damping_spread,
                             b.damping_spread,
                         ),
+                        added_mass_of_diagonals: of_diagonals(|c| c.added_mass),
+                        damping_of_diagonals: of_diagonals(|c| c.damping),
                         criterion: RECIPROCITY_CRITERION,
                         met: added_mass <= RECIPROCITY_CRITERION,
                     });
@@ -149,7 +166,7 @@ pub fn pair_checks(
 }
 
 /// The columns of [`write_csv`], in [`PairCheck`]'s order.
-pub const CSV_HEADER: [&str; 10] = [
+pub const CSV_HEADER: [&str; 12] = [
     "omega",
     "mode_r",
     "mode_s",
@@ -158,6 +175,8 @@ pub const CSV_HEADER: [&str; 10] = [
     "damping",
     "added_mass_spread",
     "damping_spread",
+    "added_mass_of_diagonals",
+    "damping_of_diagonals",
     "criterion",
     "met",
 ];
@@ -168,8 +187,9 @@ pub fn write_csv(path: &Path, checks: &[PairCheck]) -> Result<(), CouplingError>
     crate::table::write_rows(path, Some(&CSV_HEADER), checks)
 }
 
-/// A line of text for a check: "ω = 1.2: A_heave,2VB and A_2VB,heave are 15.2 % apart
-/// (window spread 24.8 %; criterion 10 %): not met". A check met by its mean with a
+/// A line of text for a check: "ω = 1.2: A_heave,2VB and A_2VB,heave are 15.2 % apart,
+/// their difference 1.8 % of √(A_heave,heave A_2VB,2VB) (window spread 24.8 %; criterion
+/// 10 %): not met". A check met by its mean with a
 /// spread larger than the criterion says so: it is met inside the windows' noise, not
 /// resolved.
 pub fn describe(c: &PairCheck) -> String {
@@ -181,8 +201,16 @@ pub fn describe(c: &PairCheck) -> String {
             s = c.mode_s
         ),
         CheckKind::Reciprocity => format!(
-            "A_{r},{s} and A_{s},{r} are {:.1} % apart",
+            "A_{r},{s} and A_{s},{r} are {:.1} % apart{}",
             100.0 * c.added_mass,
+            c.added_mass_of_diagonals
+                .map(|d| format!(
+                    ", their difference {:.1} % of √(A_{r},{r} A_{s},{s})",
+                    100.0 * d,
+                    r = c.mode_r,
+                    s = c.mode_s
+                ))
+                .unwrap_or_default(),
             r = c.mode_r,
             s = c.mode_s
         ),
@@ -255,6 +283,9 @@ mod tests {
         assert!((h2.added_mass - 0.2).abs() < 1e-12 && !h2.met);
         assert!((h2.damping - 0.03 / 0.315).abs() < 1e-12);
         assert!((h2.added_mass_spread - 0.24).abs() < 1e-12);
+        // no 2VB diagonal in the table: the matrix's scale is unknown
+        assert_eq!(h2.added_mass_of_diagonals, None);
+        assert_eq!(hp.added_mass_of_diagonals, Some(hp.added_mass));
         let path = std::env::temp_dir().join(format!("pair-checks-{}.csv", std::process::id()));
         write_csv(&path, &checks).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
@@ -299,6 +330,23 @@ mod tests {
         assert_eq!(checks.len(), 1);
         assert_eq!(checks[0].check, CheckKind::Reciprocity);
         assert!(checks[0].added_mass == 0.0 && checks[0].met);
+        assert_eq!(checks[0].added_mass_of_diagonals, Some(0.0));
+        // 15 % apart by the pair's mean, 1.5 % on the diagonals' scale
+        let rows = vec![
+            row("a", "a", 4.0, 1.0, 0.0),
+            row("b", "b", 1.0, 1.0, 0.0),
+            row("a", "b", 0.215, 0.1, 0.0),
+            row("b", "a", 0.185, 0.1, 0.0),
+        ];
+        let c = &pair_checks(&rows, parity)[0];
+        assert!((c.added_mass - 0.15).abs() < 1e-12 && !c.met);
+        assert!((c.added_mass_of_diagonals.unwrap() - 0.015).abs() < 1e-12);
+        assert_eq!(c.damping_of_diagonals, Some(0.0));
+        let line = describe(c);
+        assert!(
+            line.contains("15.0 % apart, their difference 1.5 % of √(A_a,a A_b,b)"),
+            "{line}"
+        );
         assert!(describe(&checks[0]).ends_with("): met"));
         // met by the mean, but the windows scatter more than the criterion
         let noisy = PairCheck {
