@@ -50,8 +50,8 @@ pub struct Comparison {
     /// (B_rs − reference) / √(|B_rr B_ss|) of the reference; empty where the reference
     /// lacks a diagonal term.
     pub damping_error: Option<f64>,
-    /// A diagonal term, or a coupling whose reference added mass is at least
-    /// [`SIGNIFICANT_COUPLING`] of √(|A_rr A_ss|): worth a line of the summary. The
+    /// A diagonal term, or a coupling whose reference added mass or damping is at least
+    /// [`SIGNIFICANT_COUPLING`] of √(|X_rr X_ss|): worth a line of the summary. The
     /// others vanish in the reference and are judged by `pair_checks` instead.
     #[serde(skip)]
     pub significant: bool,
@@ -87,9 +87,11 @@ pub fn compare(measured: &[Coefficient], reference: &[Coefficient]) -> Vec<Compa
                 (scale > 0.0).then_some(scale)
             };
             let error = |x: fn(&Coefficient) -> f64| scale(x).map(|s| (x(m) - x(r)) / s);
-            let significant = m.mode_r == m.mode_s
-                || scale(|c| c.added_mass)
-                    .is_some_and(|s| r.added_mass.abs() >= SIGNIFICANT_COUPLING * s);
+            let large = |x: fn(&Coefficient) -> f64| {
+                scale(x).is_some_and(|s| x(r).abs() >= SIGNIFICANT_COUPLING * s)
+            };
+            let significant =
+                m.mode_r == m.mode_s || large(|c| c.added_mass) || large(|c| c.damping);
             Some(Comparison {
                 omega: m.omega,
                 mode_r: m.mode_r.clone(),
@@ -215,6 +217,17 @@ mod tests {
         let scale = (1.0e7f64 * 4.0e6).sqrt();
         assert!((hp.added_mass_error.unwrap() - (6.0e4 + 1.0) / scale).abs() < 1e-12);
         assert!(!hp.significant);
+        // a coupling whose reference damping alone is large is still worth its line
+        // (B_heave,pitch 1e5 on √(3e6 · 1.2e6) = 1.9e6, 5 %)
+        let damped: Vec<Coefficient> = reference
+            .iter()
+            .map(|c| match (c.mode_r.as_str(), c.mode_s.as_str()) {
+                ("heave", "pitch") => row("heave", "pitch", 1.2, -1.0, 1.0e5),
+                _ => c.clone(),
+            })
+            .collect();
+        let c = compare(&measured, &damped);
+        assert!(c[2].significant, "{:?}", c[2]);
         let line = describe(h2);
         assert!(
             line.starts_with("ω = 1.2: A_heave,2VB = -5.000e5 against the reference's -4.000e5 (1.25 ×, off by -2.0 % of √(A_heave,heave A_2VB,2VB))"),
