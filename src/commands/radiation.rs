@@ -1174,7 +1174,8 @@ pub fn sweep(
         .map_err(anyhow::Error::from)?;
     // the table against the case's [reference], where it has one
     let comparisons = coupling::reference_comparison::compare(&rows, &reference);
-    if case.reference.is_some() {
+    let has_reference = case.reference.is_some();
+    if has_reference {
         coupling::reference_comparison::write_csv(
             &out.join("reference_comparison.csv"),
             &comparisons,
@@ -1186,7 +1187,7 @@ pub fn sweep(
             println!("{}", coupling::pair_checks::describe(c));
         }
         print_comparisons(&comparisons);
-        if case.reference.is_some() && comparisons.len() < rows.len() {
+        if has_reference && comparisons.len() < rows.len() {
             println!(
                 "{} of {} coefficients have no reference row at their frequency (to {:e} of ω) \
                  and are not compared",
@@ -1197,7 +1198,7 @@ pub fn sweep(
         }
         println!(
             "wrote coefficients.csv, coefficients.1, pair_checks.csv{} and plots/ to {}",
-            if case.reference.is_some() {
+            if has_reference {
                 ", reference_comparison.csv"
             } else {
                 ""

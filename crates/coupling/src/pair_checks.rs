@@ -12,7 +12,7 @@ use modes::Parity;
 use serde::Serialize;
 
 use crate::CouplingError;
-use crate::table::Coefficient;
+use crate::table::{Coefficient, diagonal_scale};
 
 /// What a [`PairCheck`] measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -95,17 +95,18 @@ pub fn pair_checks(
         for (i, &r) in names.iter().enumerate() {
             for &s in &names[i + 1..] {
                 let (rs, sr) = (find(omega, r, s), find(omega, s, r));
+                let (rr, ss) = (find(omega, r, r), find(omega, s, s));
                 let opposite = matches!(
                     (parity(r), parity(s)),
                     (Some(Parity::Even), Some(Parity::Odd))
                         | (Some(Parity::Odd), Some(Parity::Even))
                 );
                 if opposite {
-                    let (Some(rr), Some(ss)) = (find(omega, r, r), find(omega, s, s)) else {
+                    let (Some(rr), Some(ss)) = (rr, ss) else {
                         continue;
                     };
-                    let scale_a = (rr.added_mass * ss.added_mass).abs().sqrt();
-                    let scale_b = (rr.damping * ss.damping).abs().sqrt();
+                    let scale_a = diagonal_scale(rr, ss, |c| c.added_mass);
+                    let scale_b = diagonal_scale(rr, ss, |c| c.damping);
                     for c in [rs, sr].into_iter().flatten() {
                         let added_mass = c.added_mass.abs() / scale_a;
                         checks.push(PairCheck {
@@ -129,10 +130,8 @@ pub fn pair_checks(
                         0.5 * (sx + sy) / (0.5 * (x.abs() + y.abs()))
                     };
                     let added_mass = gap(a.added_mass, b.added_mass);
-                    let (rr, ss) = (find(omega, r, r), find(omega, s, s));
                     let of_diagonals = |x: fn(&Coefficient) -> f64| {
-                        let scale = (x(rr?) * x(ss?)).abs().sqrt();
-                        Some((x(a) - x(b)).abs() / scale)
+                        Some((x(a) - x(b)).abs() / diagonal_scale(rr?, ss?, x))
                     };
                     checks.push(PairCheck {
                         omega,

@@ -11,7 +11,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use crate::CouplingError;
-use crate::table::Coefficient;
+use crate::table::{Coefficient, diagonal_scale};
 
 /// A reference row is taken to be at a measured row's frequency when the two differ by
 /// less than this fraction: reference tables print ω rounded (the heaving rectangle's
@@ -83,8 +83,7 @@ pub fn compare(measured: &[Coefficient], reference: &[Coefficient]) -> Vec<Compa
             let ss = find(m.omega, &m.mode_s, &m.mode_s);
             // the reference's √(|X_rr X_ss|) of one coefficient (added mass or damping)
             let scale = |x: fn(&Coefficient) -> f64| {
-                let scale = (x(rr?) * x(ss?)).abs().sqrt();
-                (scale > 0.0).then_some(scale)
+                Some(diagonal_scale(rr?, ss?, x)).filter(|&scale| scale > 0.0)
             };
             let error = |x: fn(&Coefficient) -> f64| scale(x).map(|s| (x(m) - x(r)) / s);
             let large = |x: fn(&Coefficient) -> f64| {

@@ -33,6 +33,17 @@ pub struct Coefficient {
     pub past_reflections: bool,
 }
 
+/// The scale of a coupling between modes r and s, √(|X_rr X_ss|) of the diagonal
+/// terms `rr` and `ss`, for the coefficient `x` picks (added mass or damping): what
+/// the pair checks and the reference comparison measure couplings against.
+pub(crate) fn diagonal_scale(
+    rr: &Coefficient,
+    ss: &Coefficient,
+    x: fn(&Coefficient) -> f64,
+) -> f64 {
+    (x(rr) * x(ss)).abs().sqrt()
+}
+
 /// Writes a table.
 pub fn write_csv(path: &Path, rows: &[Coefficient]) -> Result<(), CouplingError> {
     write_rows(path, None, rows)
