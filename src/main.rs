@@ -428,7 +428,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             commands::coupled::run(&case, &out, run.resume, run.quiet)?;
         }
         Command::Check { case } => {
-            let case = Case::load(&case)?;
+            let mut case = Case::load(&case)?;
+            apply_backend(&mut case, &backend)?;
             if case.radiation.is_none() && case.coupled.is_some() {
                 commands::coupled::check(&case)?;
             } else {

@@ -1303,3 +1303,61 @@ fn a_sweep_in_an_accepted_short_tank_marks_its_coefficients() {
     );
     assert!(out.join("plots/A_heave_heave.png").exists());
 }
+
+/// `check` lists the GPUs by the index `HYDROELASTIC_GPU_ADAPTER` takes and says which
+/// one a run of the case's backend (or `--backend`) would take; a CPU case that does not
+/// set the variable touches no GPU and says nothing of them.
+#[test]
+fn check_lists_the_gpus_a_run_could_take() {
+    let dir = common::temp_dir("rad", "check-gpus");
+    let case = dir.join("c.toml");
+    std::fs::write(&case, short_tank_case(&["2.5057"])).unwrap();
+    let check = |backend: &str, index: Option<&str>| {
+        let mut cmd = common::bin();
+        cmd.arg("check").arg(&case).args(["--backend", backend]);
+        cmd.env_remove("HYDROELASTIC_GPU_ADAPTER");
+        if let Some(k) = index {
+            cmd.env("HYDROELASTIC_GPU_ADAPTER", k);
+        }
+        ok(&cmd.output().unwrap())
+    };
+    let cpu = check("cpu", None);
+    assert!(
+        !cpu.contains("GPU adapter") && !cpu.contains("GPUs by"),
+        "{cpu}"
+    );
+    let cpu_set = check("cpu", Some("0"));
+    assert!(
+        cpu_set.contains("the case's backend is cpu, so HYDROELASTIC_GPU_ADAPTER is not read"),
+        "{cpu_set}"
+    );
+    let far = check("gpu", Some("99"));
+    assert!(
+        far.contains("a run is refused: HYDROELASTIC_GPU_ADAPTER asks for GPU 99"),
+        "{far}"
+    );
+    let bad = check("auto", Some("x"));
+    assert!(
+        bad.contains("a run is refused: ") && bad.contains("`x`"),
+        "{bad}"
+    );
+    let gpu = check("gpu", None);
+    if fluid_sph::gpu::GpuContext::new().is_ok() {
+        assert!(
+            gpu.contains("GPUs by HYDROELASTIC_GPU_ADAPTER index: 0: ")
+                && gpu.contains("a run takes the adapter wgpu offers first"),
+            "{gpu}"
+        );
+        let first = check("auto", Some("0"));
+        assert!(first.contains("a run takes GPU 0"), "{first}");
+    } else {
+        if std::env::var_os("HYDROELASTIC_REQUIRE_GPU").is_some() {
+            panic!("HYDROELASTIC_REQUIRE_GPU is set but there is no adapter");
+        }
+        assert!(
+            gpu.contains("no GPU adapter; a gpu run is refused"),
+            "{gpu}"
+        );
+        assert!(check("auto", None).contains("an auto run takes the CPU"));
+    }
+}

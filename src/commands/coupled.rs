@@ -279,6 +279,9 @@ pub fn check(case: &Case) -> Result<()> {
         return Ok(());
     }
     println!("{}", fluid_sph::gpu::resident::describe_gpu_form(&p.scheme));
+    if let Some(gpus) = fluid_sph::gpu::describe_gpus(p.scheme.backend) {
+        println!("{gpus}");
+    }
     let mismatch = p.st.total_weight / p.buoyancy - 1.0;
     println!(
         "weight {:.5e} N, buoyancy at the draft {:.5e} N ({:+.2}%)",

@@ -1925,6 +1925,9 @@ pub fn check(case: &Case) -> Result<()> {
         "{}",
         fluid_sph::gpu::resident::describe_gpu_form(&rc.scheme)
     );
+    if let Some(gpus) = fluid_sph::gpu::describe_gpus(rc.scheme.backend) {
+        println!("{gpus}");
+    }
     if let Some(r) = &case.reference {
         match r.load(case, &wamit_modes_of(&rc), rc.density, &job_depths(&rc)) {
             Ok(loaded) => println!("{}", describe_reference(&loaded)),

@@ -141,6 +141,45 @@ pub fn gpu_adapters() -> Vec<wgpu::Adapter> {
         .collect()
 }
 
+/// `check`'s lines on the GPUs: the list [`ADAPTER_VARIABLE`] counts, and which of them
+/// a run of this backend takes, so that a user sets the variable (or sees a sweep
+/// spread its jobs) knowing the indices. Nothing for the CPU backend where the variable
+/// is unset: such a run touches no GPU.
+pub fn describe_gpus(backend: Backend) -> Option<String> {
+    let index = adapter_index_from_env();
+    if backend == Backend::Cpu && matches!(index, Ok(None)) {
+        return None;
+    }
+    let gpus = gpu_adapters();
+    let listed = if gpus.is_empty() {
+        "no GPU adapter".to_string()
+    } else {
+        let names: Vec<String> = gpus
+            .iter()
+            .enumerate()
+            .map(|(i, a)| format!("{i}: {}", describe_adapter(a)))
+            .collect();
+        format!("GPUs by {ADAPTER_VARIABLE} index: {}", names.join(", "))
+    };
+    let takes = match (backend, index) {
+        (Backend::Cpu, _) => {
+            format!("the case's backend is cpu, so {ADAPTER_VARIABLE} is not read")
+        }
+        (_, Err(e)) => format!("a run is refused: {e}"),
+        (_, Ok(Some(k))) if k >= gpus.len() => format!(
+            "a run is refused: {ADAPTER_VARIABLE} asks for GPU {k}, but there are {}",
+            gpus.len()
+        ),
+        (_, Ok(Some(k))) => format!("a run takes GPU {k} ({ADAPTER_VARIABLE} = {k})"),
+        (Backend::Gpu, Ok(None)) if gpus.is_empty() => "a gpu run is refused".to_string(),
+        (Backend::Auto, Ok(None)) if gpus.is_empty() => "an auto run takes the CPU".to_string(),
+        (_, Ok(None)) => format!(
+            "a run takes the adapter wgpu offers first ({ADAPTER_VARIABLE} unset; a parallel sweep spreads its jobs over the GPUs)"
+        ),
+    };
+    Some(format!("{listed}; {takes}"))
+}
+
 /// An adapter's name, backend and type, for messages.
 fn describe_adapter(adapter: &wgpu::Adapter) -> String {
     let info = adapter.get_info();
