@@ -1361,3 +1361,39 @@ fn check_lists_the_gpus_a_run_could_take() {
         assert!(check("auto", None).contains("an auto run takes the CPU"));
     }
 }
+
+/// A parallel sweep whose job fails starts no further job, lets the running ones end,
+/// and fails naming each failed job and how many were not started; a job's own error
+/// reaches the user after its name. Here the first two of three jobs find a damaged
+/// checkpoint in their folders, so they fail before they simulate anything.
+#[test]
+fn a_parallel_sweep_with_a_failed_job_starts_no_more_and_names_it() {
+    let case_text = short_tank_case(&["2.5057", "3.1321", "2.8"]);
+    let dir = common::temp_dir("rad", "parallel-failed");
+    let case = dir.join("three.toml");
+    std::fs::write(&case, &case_text).unwrap();
+    let out = dir.join("out");
+    for job in ["heave-w2.5057", "heave-w3.1321"] {
+        std::fs::create_dir_all(out.join(job)).unwrap();
+        std::fs::write(out.join(job).join("checkpoint.bin"), b"not a checkpoint").unwrap();
+    }
+    let o = common::bin()
+        .args(["sweep", "--jobs", "2"])
+        .arg(&case)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
+    for job in ["heave-w2.5057", "heave-w3.1321"] {
+        assert!(e.contains(&format!("[{job}] ")), "{job}'s own error: {e}");
+        assert!(e.contains(&format!("{job} (exit status: 1)")), "{e}");
+    }
+    assert!(e.contains("1 not started"), "{e}");
+    assert!(
+        !out.join("heave-w2.8000").exists(),
+        "a job started after two had failed"
+    );
+}

@@ -1256,6 +1256,32 @@ struct RunningJob {
     /// the machine has several.
     gpu: Option<usize>,
     child: std::process::Child,
+    /// The threads copying its stdout and stderr to ours ([`forward_lines`]).
+    output: Vec<std::thread::JoinHandle<()>>,
+}
+
+/// Copies a child job's output stream to ours line by line, each line after the job's
+/// name in brackets, so that the lines of jobs running side by side (a resume line, an
+/// error) say whose they are.
+fn forward_lines(
+    name: &str,
+    stream: impl std::io::Read + Send + 'static,
+    to_stderr: bool,
+) -> std::thread::JoinHandle<()> {
+    let name = name.to_string();
+    std::thread::spawn(move || {
+        use std::io::BufRead;
+        for line in std::io::BufReader::new(stream)
+            .lines()
+            .map_while(|l| l.ok())
+        {
+            if to_stderr {
+                eprintln!("[{name}] {line}");
+            } else {
+                println!("[{name}] {line}");
+            }
+        }
+    })
 }
 
 /// One line per running job, from the progress file each keeps in its folder:
@@ -1320,8 +1346,10 @@ fn run_parallel(
     let mut queue: Vec<&Job> = pending.to_vec();
     queue.reverse();
     let mut running: Vec<RunningJob> = Vec::new();
-    while !queue.is_empty() || !running.is_empty() {
-        while running.len() < jobs {
+    // jobs that failed: no further job starts, the running ones finish
+    let mut failed: Vec<String> = Vec::new();
+    while (!queue.is_empty() && failed.is_empty()) || !running.is_empty() {
+        while running.len() < jobs && failed.is_empty() {
             let Some(j) = queue.pop() else { break };
             let mut cmd = Command::new(&exe);
             cmd.arg("run")
@@ -1367,11 +1395,23 @@ fn run_parallel(
             }
             // a progress file left by an earlier, interrupted try would be read as this one's
             let _ = std::fs::remove_file(dir.join(crate::progress::PROGRESS_FILE));
+            let mut child = cmd
+                .stdout(std::process::Stdio::piped())
+                .stderr(std::process::Stdio::piped())
+                .spawn()?;
+            let mut output = Vec::new();
+            if let Some(o) = child.stdout.take() {
+                output.push(forward_lines(&folder, o, false));
+            }
+            if let Some(e) = child.stderr.take() {
+                output.push(forward_lines(&folder, e, true));
+            }
             running.push(RunningJob {
                 name: folder,
                 dir,
                 gpu,
-                child: cmd.spawn()?,
+                child,
+                output,
             });
         }
         std::thread::sleep(std::time::Duration::from_millis(200));
@@ -1384,19 +1424,32 @@ fn run_parallel(
         let mut i = 0;
         while i < running.len() {
             if let Some(status) = running[i].child.try_wait()? {
-                let name = running.remove(i).name;
-                if !status.success() {
-                    bail!(
-                        "job {name} failed ({status}); its folder keeps what it wrote, and a rerun of the sweep resumes it"
-                    );
+                let job = running.remove(i);
+                for t in job.output {
+                    // a forwarding thread ends with its stream; one that panicked lost lines only
+                    let _ = t.join();
                 }
-                if !quiet {
-                    println!("finished {name}");
+                if !status.success() {
+                    eprintln!(
+                        "job {} failed ({status}); no further job starts, and the {} still running go on to their end",
+                        job.name,
+                        running.len()
+                    );
+                    failed.push(format!("{} ({status})", job.name));
+                } else if !quiet {
+                    println!("finished {}", job.name);
                 }
             } else {
                 i += 1;
             }
         }
+    }
+    if !failed.is_empty() {
+        bail!(
+            "{} failed, {} not started; a failed job's folder keeps what it wrote (its message is above, after its name), and a rerun of the sweep resumes what was not finished",
+            failed.join(", "),
+            queue.len()
+        );
     }
     Ok(())
 }
