@@ -1069,8 +1069,8 @@ fn check_prints_the_jobs_and_refuses_inconsistent_cases() {
         ),
         // the damped settling must end before the motion starts (here at once)
         (
-            "\ndx = 1.115 ",
-            "\nsettling = { time = 1.0, rate = 2.0 }\ndx = 1.115 ",
+            "\ndx = 1.39375 ",
+            "\nsettling = { time = 1.0, rate = 2.0 }\ndx = 1.39375 ",
             "fluid.settling.time = 1 s runs past the start of the motion",
         ),
     ] {

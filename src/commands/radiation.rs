@@ -1715,7 +1715,10 @@ pub(crate) struct RunEstimate {
 }
 
 /// Particle-steps per second of a 3-D tank at h = 1.3 dx on this project's 2-core
-/// machine: the bench's dam break (README, "Speed"); the coarse barge runs at 7.1e5.
+/// machine: the bench's dam break (README, "Speed"); the coarse barge runs at 7.1e5,
+/// and the quick barge's heave job at 1.6 rad/s on DBC at dx = draft/5 (132,392
+/// particles, 11,707 steps in 1,897 s) at 8.2e5 over the whole job, 9.3e5 in its first
+/// minutes.
 /// At a larger h the rate falls as the kernel's neighbour volume grows: see
 /// [`three_d_particle_steps_per_second`].
 pub(crate) const PARTICLE_STEPS_PER_SECOND: f64 = 8e5;
@@ -1727,7 +1730,9 @@ const REFERENCE_H_COEFFICIENT: f64 = 1.3;
 /// (1.3/(h/dx))³, the inverse of the neighbour count's growth (never above the 1.3 dx
 /// rate: a smaller kernel is not assumed faster). Measured: the coarse barge with mDBC
 /// at h = 2 dx (58,824 particles, 4,376 steps in 1,410 s) ran at 1.83e5, against the
-/// 2.2e5 this gives and the 7.1e5 of the same tank with DBC at 1.3 dx.
+/// 2.2e5 this gives and the 7.1e5 of the same tank with DBC at 1.3 dx. On a later build
+/// the quick barge's heave job at 1.6 rad/s with mDBC at 2 dx (81,386 particles, 5,339
+/// steps in 1,435 s) ran at 3.0e5: this estimate is on the slow side there.
 pub(crate) fn three_d_particle_steps_per_second(h_coefficient: f64) -> f64 {
     PARTICLE_STEPS_PER_SECOND * (REFERENCE_H_COEFFICIENT / h_coefficient).min(1.0).powi(3)
 }
