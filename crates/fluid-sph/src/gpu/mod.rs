@@ -154,12 +154,10 @@ pub fn describe_gpus(backend: Backend) -> Option<String> {
     let listed = if gpus.is_empty() {
         "no GPU adapter".to_string()
     } else {
-        let names: Vec<String> = gpus
-            .iter()
-            .enumerate()
-            .map(|(i, a)| format!("{i}: {}", describe_adapter(a)))
-            .collect();
-        format!("GPUs by {ADAPTER_VARIABLE} index: {}", names.join(", "))
+        format!(
+            "GPUs by {ADAPTER_VARIABLE} index: {}",
+            numbered_gpus(&gpus).join(", ")
+        )
     };
     let takes = match (backend, index) {
         (Backend::Cpu, _) => {
@@ -178,6 +176,14 @@ pub fn describe_gpus(backend: Backend) -> Option<String> {
         ),
     };
     Some(format!("{listed}; {takes}"))
+}
+
+/// The GPUs as `k: name (backend, type)`, k the index [`ADAPTER_VARIABLE`] takes.
+fn numbered_gpus(gpus: &[wgpu::Adapter]) -> Vec<String> {
+    gpus.iter()
+        .enumerate()
+        .map(|(i, a)| format!("{i}: {}", describe_adapter(a)))
+        .collect()
 }
 
 /// An adapter's name, backend and type, for messages.
@@ -211,11 +217,7 @@ impl GpuContext {
                 if k < gpus.len() {
                     Ok(gpus.swap_remove(k))
                 } else {
-                    let listed: Vec<String> = gpus
-                        .iter()
-                        .enumerate()
-                        .map(|(i, a)| format!("{i}: {}", describe_adapter(a)))
-                        .collect();
+                    let listed = numbered_gpus(&gpus);
                     Err(SphError::invalid(
                         ADAPTER_VARIABLE,
                         format!(
