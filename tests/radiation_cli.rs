@@ -1177,6 +1177,77 @@ fn every_shipped_run_case_passes_check() {
         assert_eq!(runs_past, 4, "ω = {w}:\n{paper}");
     }
     assert!(!paper.contains("-w0.6000: the analysis window"), "{paper}");
+    // and none runs on past its steady window, simulating what the analysis drops
+    for (path, out) in &checked {
+        assert!(
+            !out.contains("which the analysis does not use"),
+            "{}: {out}",
+            path.display()
+        );
+    }
+}
+
+/// A case whose `periods` outlasts the tank's reflections is warned of by `check`, with
+/// the time the analysis would not use and the `periods` that would end the run there;
+/// without `periods` the run ends there by itself and nothing is said.
+#[test]
+fn check_warns_of_a_run_longer_than_its_steady_window() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let base = common::with_shipped_reference(
+        &std::fs::read_to_string(root.join("cases/barge-quick.toml")).unwrap(),
+    );
+    let dir = common::temp_dir("rad", "long-run");
+    let long = base.replacen("ramp_periods = 1.5", "ramp_periods = 1.5\nperiods = 12", 1);
+    assert_ne!(long, base);
+    let path = dir.join("long.toml");
+    std::fs::write(&path, &long).unwrap();
+    let out = ok(&common::bin().arg("check").arg(&path).output().unwrap());
+    let warned: Vec<&str> = out
+        .lines()
+        .filter(|l| l.contains("which the analysis does not use"))
+        .collect();
+    // every mode at every frequency: each tank's reflections are back before 12 periods
+    assert_eq!(warned.len(), 12, "{out}");
+    let line = warned
+        .iter()
+        .find(|l| l.contains("heave-w1.6000"))
+        .expect("the heave job at 1.6 rad/s");
+    // 12 periods of 2π/1.6 s = 47.1 s; the steady window ends at the reflections' return
+    assert!(line.contains("the run lasts to 47.1 s"), "{line}");
+    let periods: f64 = line
+        .rsplit("radiation.periods = ")
+        .next()
+        .and_then(|t| t.split_whitespace().next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("no periods in {line}"));
+    assert!(periods > 4.0 && periods < 12.0, "{line}");
+    // that many periods is the run without `periods`: no warning, the same window
+    let fitted = dir.join("fitted.toml");
+    std::fs::write(
+        &fitted,
+        base.replacen(
+            "ramp_periods = 1.5",
+            &format!("ramp_periods = 1.5\nperiods = {periods}"),
+            1,
+        ),
+    )
+    .unwrap();
+    let fitted_out = ok(&common::bin().arg("check").arg(&fitted).output().unwrap());
+    let plain = dir.join("plain.toml");
+    std::fs::write(&plain, &base).unwrap();
+    let plain_out = ok(&common::bin().arg("check").arg(&plain).output().unwrap());
+    let _ = std::fs::remove_dir_all(&dir);
+    let window = |text: &str| {
+        text.lines()
+            .find(|l| l.starts_with("heave-w1.6000"))
+            .and_then(|l| l.split("h  ").nth(1))
+            .map(str::to_string)
+            .unwrap_or_else(|| panic!("no heave-w1.6000 row in {text}"))
+    };
+    for text in [&fitted_out, &plain_out] {
+        assert!(!text.contains("which the analysis does not use"), "{text}");
+        assert_eq!(window(text), window(&out));
+    }
 }
 
 #[test]

@@ -1618,6 +1618,20 @@ fn job_consistency(
                 )
             }
         ));
+    } else if !job.accept_short_tank && run.duration > run.steady.1 + 0.01 * job.period() {
+        let unused = run.duration - run.steady.1;
+        warnings.push(format!(
+            "{}: the run lasts to {:.1} s, {unused:.1} s ({:.0} % of it) past the steady window's end at the return of waves reflected from the far walls ({:.1} s), which the analysis does not use: {} would end it there",
+            job.folder(),
+            run.duration,
+            100.0 * unused / run.duration,
+            run.reflection_time,
+            if job.duration.is_some() {
+                format!("an override duration of {:.1} s", run.reflection_time - run.motion.start)
+            } else {
+                format!("radiation.periods = {:.2}", (run.reflection_time - run.motion.start) / job.period())
+            }
+        ));
     } else if job.accept_short_tank && run.steady.1 > run.reflection_time {
         warnings.push(format!(
             "{}: the analysis window {:.1}–{:.1} s runs past the return of waves reflected from the far walls ({:.1} s), as the override's accept_short_tank allows; its coefficients are marked past_reflections",
@@ -1916,7 +1930,7 @@ pub fn check(case: &Case) -> Result<()> {
         );
     }
     println!(
-        "{:<14} {:>8} {:>7} {:>6} {:>7} {:>9} {:>9} {:>8} {:>9} {:>9} {:>8} {:>10} {:>9}",
+        "{:<14} {:>8} {:>7} {:>6} {:>7} {:>9} {:>9} {:>8} {:>9} {:>9} {:>8} {:>10} {:>9}  steady window (s)",
         "job",
         "λ (m)",
         "depth",
@@ -1940,7 +1954,7 @@ pub fn check(case: &Case) -> Result<()> {
         let e = RunEstimate::new(&rc.scheme, l.depth, n, run.duration, l.slab.is_some());
         let (c0, dt, steps, mem, secs) = (e.c0, e.dt, e.steps, e.memory, e.seconds);
         println!(
-            "{:<14} {:>8.2} {:>7.2} {:>6.2} {:>7.1} {:>9.1} {:>9.1} {:>8} {:>9} {:>9.2e} {:>8.0} {:>9.1}M {:>8.1}h",
+            "{:<14} {:>8.2} {:>7.2} {:>6.2} {:>7.1} {:>9.1} {:>9.1} {:>8} {:>9} {:>9.2e} {:>8.0} {:>9.1}M {:>8.1}h  {:.1}–{:.1} ({:.1} periods)",
             job.folder(),
             l.wavelength,
             l.depth,
@@ -1953,7 +1967,10 @@ pub fn check(case: &Case) -> Result<()> {
             dt,
             steps,
             mem / 1e6,
-            secs / 3600.0
+            secs / 3600.0,
+            run.steady.0,
+            run.steady.1,
+            (run.steady.1 - run.steady.0) / job.period()
         );
         let (job_problems, warnings) = job_consistency(&rc, &job, &run);
         problems.extend(job_problems);

@@ -86,7 +86,8 @@ pub struct RadiationSpec {
     #[serde(default)]
     pub rest_run: bool,
     /// Total simulated periods; if absent the run lasts until reflected waves return
-    /// (and at least ramp + transient + 4 periods).
+    /// (where a frequency accepts a short tank, at least ramp + transient + 4 periods,
+    /// since its analysis goes on past them).
     #[serde(default)]
     pub periods: Option<f64>,
     /// Per-frequency settings.
@@ -508,7 +509,11 @@ impl RadiationRun {
             + match (job.duration, job.periods) {
                 (Some(d), _) => d,
                 (None, Some(p)) => p * period,
-                (None, None) => (reflection_time - settle).max(start - settle + 4.0 * period),
+                // past the reflections' return only where the analysis goes on there
+                (None, None) if job.accept_short_tank => {
+                    (reflection_time - settle).max(start - settle + 4.0 * period)
+                }
+                (None, None) => reflection_time - settle,
             };
         let end = if job.accept_short_tank {
             duration

@@ -258,6 +258,37 @@ fn a_short_tank_job_is_analysed_to_the_end_and_marked() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// With no duration or periods given, a run ends when the reflected waves are back,
+/// where its steady window ends: a job whose ramp leaves less than four periods before
+/// then no longer runs on to four periods of motion the analysis would not use. A job
+/// that accepts a short tank still runs them, since its window goes on past the
+/// reflections.
+#[test]
+fn a_run_ends_at_the_reflections_return_unless_its_analysis_goes_past_it() {
+    let (omega, c) = (1.3, 1.69e7);
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let reflections = synthetic_run(omega, 0.2, c).reflection_time;
+    // a ramp that leaves two periods of steady window before the reflections
+    let ramp = reflections / period - 3.0;
+    let late = |accept: bool| {
+        synthetic_run_with(omega, 0.2, c, |j| {
+            j.ramp_periods = ramp;
+            j.accept_short_tank = accept;
+        })
+    };
+    let (kept, accepted) = (late(false), late(true));
+    let start = (ramp + 1.0) * period;
+    assert!((kept.steady.0 - start).abs() < 1e-9 && (accepted.steady.0 - start).abs() < 1e-9);
+    assert_eq!(kept.duration, reflections);
+    assert_eq!(kept.steady.1, reflections);
+    assert!((accepted.duration - (start + 4.0 * period)).abs() < 1e-9);
+    assert_eq!(accepted.steady.1, accepted.duration);
+    // where the reflections come after four periods, both run until they are back
+    let early = synthetic_run(omega, 0.2, c);
+    assert!(early.steady.0 + 4.0 * period < reflections);
+    assert_eq!(early.duration, reflections);
+}
+
 fn synthetic_run(omega: f64, qa: f64, c: f64) -> RadiationRun {
     synthetic_run_with(omega, qa, c, |_| {})
 }
