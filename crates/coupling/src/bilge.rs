@@ -81,8 +81,10 @@ impl RoundedSection {
 
     /// mDBC ghost-node offset (Δx, Δz) of a body point: its mirror image across the
     /// nearest surface point, radially across the arc in the bilge's quadrant; a point
-    /// as near the bottom as the side (a deep layer's corner) is mirrored through both,
-    /// as the sharp box's corner particles are.
+    /// as near the bottom as the side (a deep layer's corner) is mirrored through both.
+    /// (The sharp box's `shell_ghost_offsets` mirrors every particle within the wall's
+    /// depth of both faces through both; at r → 0 the two rules differ there, which
+    /// moves the heaving section's damping by 1.5 %: README, "Rounded bilges".)
     pub fn ghost_offset(&self, x: f64, z: f64) -> (f64, f64) {
         if self.in_bilge(x, z) {
             let (xc, zc) = self.centre();
