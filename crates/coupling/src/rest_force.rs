@@ -103,10 +103,14 @@ fn moving_average(t: &[f64], y: &[f64], window: f64) -> Vec<f64> {
     for i in 1..n {
         area[i] = area[i - 1] + 0.5 * (y[i] + y[i - 1]) * (t[i] - t[i - 1]);
     }
+    // one search per end: the sample interval [t[k-1], t[k]] holding x gives both the
+    // area before it and the value at x
     let integral_to = |x: f64| {
         let x = x.clamp(t[0], t[n - 1]);
         let k = t.partition_point(|v| *v <= x).clamp(1, n - 1);
-        area[k - 1] + 0.5 * (y[k - 1] + interpolate(t, y, x)) * (x - t[k - 1])
+        // the times increase strictly (RestForce::new refuses others)
+        let at_x = y[k - 1] + (x - t[k - 1]) / (t[k] - t[k - 1]) * (y[k] - y[k - 1]);
+        area[k - 1] + 0.5 * (y[k - 1] + at_x) * (x - t[k - 1])
     };
     t.iter()
         .map(|&ti| {

@@ -164,10 +164,12 @@ pub fn describe_gpus(backend: Backend) -> Option<String> {
             format!("the case's backend is cpu, so {ADAPTER_VARIABLE} is not read")
         }
         (_, Err(e)) => format!("a run is refused: {e}"),
-        (_, Ok(Some(k))) if k >= gpus.len() => format!(
-            "a run is refused: {ADAPTER_VARIABLE} asks for GPU {k}, but there are {}",
-            gpus.len()
-        ),
+        (_, Ok(Some(k))) if k >= gpus.len() => {
+            format!(
+                "a run is refused: {ADAPTER_VARIABLE} {}",
+                no_such_gpu(k, &gpus)
+            )
+        }
         (_, Ok(Some(k))) => format!("a run takes GPU {k} ({ADAPTER_VARIABLE} = {k})"),
         (Backend::Gpu, Ok(None)) if gpus.is_empty() => "a gpu run is refused".to_string(),
         (Backend::Auto, Ok(None)) if gpus.is_empty() => "an auto run takes the CPU".to_string(),
@@ -184,6 +186,21 @@ fn numbered_gpus(gpus: &[wgpu::Adapter]) -> Vec<String> {
         .enumerate()
         .map(|(i, a)| format!("{i}: {}", describe_adapter(a)))
         .collect()
+}
+
+/// Why GPU k cannot be had: the one wording of `check`'s line and of the refusal a run
+/// gets, with the list the index counts.
+fn no_such_gpu(k: usize, gpus: &[wgpu::Adapter]) -> String {
+    let listed = numbered_gpus(gpus);
+    format!(
+        "asks for GPU {k}, but this machine has {} GPU adapter(s){}",
+        gpus.len(),
+        if listed.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", listed.join(", "))
+        }
+    )
 }
 
 /// An adapter's name, backend and type, for messages.
@@ -217,19 +234,7 @@ impl GpuContext {
                 if k < gpus.len() {
                     Ok(gpus.swap_remove(k))
                 } else {
-                    let listed = numbered_gpus(&gpus);
-                    Err(SphError::invalid(
-                        ADAPTER_VARIABLE,
-                        format!(
-                            "asks for GPU {k}, but this machine has {} GPU adapter(s){}",
-                            gpus.len(),
-                            if listed.is_empty() {
-                                String::new()
-                            } else {
-                                format!(" ({})", listed.join(", "))
-                            }
-                        ),
-                    ))
+                    Err(SphError::invalid(ADAPTER_VARIABLE, no_such_gpu(k, &gpus)))
                 }
             }
         }
