@@ -18,6 +18,18 @@ B_rs = B_sr and a positive damping of every mode. A frequency whose solution bre
 damping) is left out with a message on stderr. In water 15 m deep under this barge that
 happens at 1.8 and 2.0 rad/s with Capytaine 3.0's finite-depth Green functions, lid or not.
 
+`--seabed-plate MARGIN` models the bottom instead as a fixed, closed plate (`--plate-
+thickness`, 2 m) whose top lies at -depth and reaches MARGIN metres beyond the hull on
+every side, in deep water, so that only the deep-water Green function is used. It is
+meant for short waves (tanh kd near 1), which do not feel the plate's edges: the bottom
+then acts on the near field under the hull, which is what it changes. With several
+margins each is solved and the mean is written, half the range in the spread columns.
+At 1.6 rad/s under this barge (1.5 m panels) the plate gives the finite-depth Green
+function's added masses within 0.3 %, and heave's far-field wave (the Kochin function's
+energy) within 1 %, but a heave damping 23 % higher: the finite-depth solution's heave
+damping is not the energy its own far field carries (ratio 0.81 of the deep-water and
+plate solutions'), where its pitch damping is within 4 % of it.
+
     hydroelastic modes cases/barge-quick.toml --json > modes.json
     python3 scripts/bem_reference.py modes.json --breadth 14 --draft 5.575 \
         --depth 15 --omega 1.6 1.8 2.0 --rho 1025 > cases/reference/barge-quick-bem.csv
@@ -25,6 +37,7 @@ happens at 1.8 and 2.0 rad/s with Capytaine 3.0's finite-depth Green functions, 
 
 import argparse
 import json
+import logging
 import sys
 
 import numpy as np
@@ -43,11 +56,19 @@ def parse_args():
                    help="write frequencies that fail the checks too (still reported on stderr)")
     p.add_argument("--neutral-axis", type=float, default=None,
                    help="rotate plane sections about this height above the keel (m)")
+    p.add_argument("--seabed-plate", type=float, nargs="+", default=None, metavar="MARGIN",
+                   help="with --depth: the bottom as a fixed plate in deep water, reaching "
+                        "MARGIN m beyond the hull (several: their mean, half the range as spread)")
+    p.add_argument("--plate-panel", type=float, default=3.0, help="plate panel size (m) [3.0]")
+    p.add_argument("--plate-thickness", type=float, default=2.0, help="plate thickness (m) [2.0]")
     return p.parse_args()
 
 
 def main():
     a = parse_args()
+    # Capytaine logs through a Rich handler on stdout unless logging is set up first;
+    # its warnings belong on stderr, with the other messages, not in the table
+    logging.basicConfig(level=logging.WARNING, stream=sys.stderr, format="%(message)s")
     import capytaine as cpt
 
     spec = json.load(open(a.modes))
@@ -59,33 +80,34 @@ def main():
             sys.exit(f"{key} must be positive, got {v}")
     if a.depth is not None and not a.depth > a.draft:
         sys.exit(f"--depth {a.depth} must exceed the draft {a.draft}")
+    if a.seabed_plate is not None:
+        if a.depth is None:
+            sys.exit("--seabed-plate models the bottom at --depth: give --depth")
+        for key, v in [("--seabed-plate", min(a.seabed_plate)), ("--plate-panel", a.plate_panel),
+                       ("--plate-thickness", a.plate_thickness)]:
+            if not v > 0:
+                sys.exit(f"{key} must be positive, got {v}")
     res = tuple(max(1, int(round(s / a.panel))) for s in (length, a.breadth, a.draft))
-    mesh = cpt.mesh_parallelepiped(
+    hull = cpt.mesh_parallelepiped(
         size=(length, a.breadth, a.draft),
         center=(0.5 * length, 0.0, -0.5 * a.draft),
         resolution=res,
         missing_sides={"top"},
     )
-    lid = mesh.generate_lid(z=-0.01 * a.draft)
-    x, z = mesh.faces_centers[:, 0], mesh.faces_centers[:, 2]
-    keel = -a.draft
-    dofs = {}
-    for m in spec["modes"]:
-        c = np.array(m["fit"]["coefficients_x_metres"])
-        w = np.polynomial.polynomial.polyval(x, c)
-        u = np.zeros((mesh.nb_faces, 3))
-        u[:, 2] = w
-        if a.neutral_axis is not None:
-            slope = np.polynomial.polynomial.polyval(x, np.polynomial.polynomial.polyder(c))
-            u[:, 0] = -(z - (keel + a.neutral_axis)) * slope
-        dofs[m["name"]] = u
-    body = cpt.FloatingBody(mesh=mesh, dofs=dofs, lid_mesh=lid, name="barge")
+    lid = hull.generate_lid(z=-0.01 * a.draft)
+    margins = [None] if a.seabed_plate is None else a.seabed_plate
+    bodies = [barge_body(cpt, spec, a, hull, lid, margin) for margin in margins]
     solver = cpt.BEMSolver()
     names = [m["name"] for m in spec["modes"]]
-    depth = np.inf if a.depth is None else a.depth
-    print(f"# Potential flow (Capytaine {cpt.__version__}, {mesh.nb_faces} panels of about "
+    # the plate stands for the bottom in deep water
+    depth = np.inf if a.depth is None or a.seabed_plate is not None else a.depth
+    bottom = ("" if a.seabed_plate is None else
+              f" (the bottom a fixed plate of {a.plate_panel} m panels, {a.plate_thickness} m "
+              f"thick, reaching {', '.join(str(m) for m in a.seabed_plate)} m beyond the hull, "
+              f"in deep water)")
+    print(f"# Potential flow (Capytaine {cpt.__version__}, {hull.nb_faces} panels of about "
           f"{a.panel} m, irregular-frequency lid), box barge L = {length} m, B = {a.breadth} m, "
-          f"T = {a.draft} m, depth {'infinite' if a.depth is None else a.depth} m, "
+          f"T = {a.draft} m, depth {'infinite' if a.depth is None else a.depth} m{bottom}, "
           f"rho = {rho}, g = {g}; modes from {a.modes} ("
           f"{'vertical displacement' if a.neutral_axis is None else 'plane sections rotating'}"
           f"); row (r, s): force in mode s per unit acceleration/velocity of mode r.")
@@ -101,14 +123,19 @@ def main():
     print("mode_r,mode_s,omega,added_mass,damping,added_mass_spread,damping_spread,depth")
     depth_column = "inf" if a.depth is None else a.depth
     for omega in a.omega:
-        A, B = {}, {}
-        for r in names:
-            pb = cpt.RadiationProblem(body=body, radiating_dof=r, omega=omega,
-                                      water_depth=depth, rho=rho, g=g)
-            result = solver.solve(pb, keep_details=False)
-            for s in names:
-                A[r, s] = float(result.added_masses[s])
-                B[r, s] = float(result.radiation_dampings[s])
+        # one solution per plate margin (one body without a plate)
+        solutions = []
+        for body in bodies:
+            A, B = {}, {}
+            for r in names:
+                pb = cpt.RadiationProblem(body=body, radiating_dof=r, omega=omega,
+                                          water_depth=depth, rho=rho, g=g)
+                result = solver.solve(pb, keep_details=False)
+                for s in names:
+                    A[r, s] = float(result.added_masses[s])
+                    B[r, s] = float(result.radiation_dampings[s])
+            solutions.append((A, B))
+        A, B, dA, dB = mean_and_half_range(names, solutions)
         problems = check(names, A, B)
         if problems:
             what = "kept (--keep-failing)" if a.keep_failing else "left out"
@@ -118,8 +145,48 @@ def main():
                 continue
         for r in names:
             for s in names:
-                print(f"{r},{s},{omega},{A[r, s]:.6e},{B[r, s]:.6e},0,0,{depth_column}")
+                print(f"{r},{s},{omega},{A[r, s]:.6e},{B[r, s]:.6e},{dA[r, s]:.3e},"
+                      f"{dB[r, s]:.3e},{depth_column}")
         sys.stdout.flush()
+
+
+def barge_body(cpt, spec, a, hull, lid, margin):
+    """The hull moving in its modes, with (margin not None) the fixed seabed plate."""
+    mesh = hull
+    if margin is not None:
+        size = (spec["length"] + 2 * margin, a.breadth + 2 * margin, a.plate_thickness)
+        plate = cpt.mesh_parallelepiped(
+            size=size,
+            center=(0.5 * spec["length"], 0.0, -a.depth - 0.5 * a.plate_thickness),
+            resolution=tuple(max(1, int(round(s / a.plate_panel))) for s in size),
+        )
+        mesh = hull.join_meshes(plate)
+    on_hull = hull.nb_faces  # join_meshes keeps the hull's faces first
+    x, z = mesh.faces_centers[:on_hull, 0], mesh.faces_centers[:on_hull, 2]
+    keel = -a.draft
+    dofs = {}
+    for m in spec["modes"]:
+        c = np.array(m["fit"]["coefficients_x_metres"])
+        u = np.zeros((mesh.nb_faces, 3))
+        u[:on_hull, 2] = np.polynomial.polynomial.polyval(x, c)
+        if a.neutral_axis is not None:
+            slope = np.polynomial.polynomial.polyval(x, np.polynomial.polynomial.polyder(c))
+            u[:on_hull, 0] = -(z - (keel + a.neutral_axis)) * slope
+        dofs[m["name"]] = u
+    return cpt.FloatingBody(mesh=mesh, dofs=dofs, lid_mesh=lid, name="barge")
+
+
+def mean_and_half_range(names, solutions):
+    """The mean of the solutions' A and B, and half their range (zero for one)."""
+    out = []
+    for which in (0, 1):
+        values = {(r, s): [sol[which][r, s] for sol in solutions] for r in names for s in names}
+        out.append(values)
+    A = {k: float(np.mean(v)) for k, v in out[0].items()}
+    B = {k: float(np.mean(v)) for k, v in out[1].items()}
+    dA = {k: 0.5 * (max(v) - min(v)) for k, v in out[0].items()}
+    dB = {k: 0.5 * (max(v) - min(v)) for k, v in out[1].items()}
+    return A, B, dA, dB
 
 
 def check(names, A, B):

@@ -37,8 +37,10 @@ fn check_symmetric_reciprocal_and_complete(t: &[Coefficient], omegas: &[f64]) {
                 let scale_a = (rr.added_mass * ss.added_mass).sqrt();
                 let scale_b = (rr.damping * ss.damping).sqrt();
                 if even(r) != even(s) {
-                    assert!(rs.added_mass.abs() < 1e-6 * scale_a, "{rs:?}");
-                    assert!(rs.damping.abs() < 1e-6 * scale_b, "{rs:?}");
+                    // rounding of the solver: at 2.0 rad/s, where the dampings are
+                    // small, B_heave,pitch is 2.5e-6 of its scale
+                    assert!(rs.added_mass.abs() < 1e-5 * scale_a, "{rs:?}");
+                    assert!(rs.damping.abs() < 1e-5 * scale_b, "{rs:?}");
                 } else {
                     assert!(
                         (rs.added_mass - sr.added_mass).abs() < 0.01 * scale_a,
@@ -61,9 +63,25 @@ fn check_symmetric_reciprocal_and_complete(t: &[Coefficient], omegas: &[f64]) {
 
 #[test]
 fn the_15_m_reference_is_symmetric_reciprocal_and_complete() {
-    // 1.8 and 2.0 rad/s are left out by the script: Capytaine 3.0 in 15 m of water breaks
-    // reciprocity there (see scripts/bem_reference.py)
-    check_symmetric_reciprocal_and_complete(&table("barge-15m-bem.csv"), &[1.2, 1.6]);
+    // the bottom as a seabed plate in deep water (scripts/bem_reference.py
+    // --seabed-plate): Capytaine 3.0's finite-depth Green functions break reciprocity
+    // at 1.8 and 2.0 rad/s in 15 m of water, and miss a fifth of the heave damping at 1.6
+    let t = table("barge-15m-bem.csv");
+    check_symmetric_reciprocal_and_complete(&t, &[1.2, 1.6, 1.8, 2.0]);
+    // in short waves the heave damping falls with the frequency, and the added mass
+    // stays above its deep-water value (the bottom under the keel)
+    let b = |w: f64| at(&t, "heave", "heave", w).damping;
+    assert!(b(1.2) > b(1.6) && b(1.6) > b(1.8) && b(1.8) > b(2.0));
+    // the margin spread (three plate sizes) is a small part of every diagonal term
+    for w in [1.2, 1.6, 1.8, 2.0] {
+        for m in ["heave", "pitch", "2VB", "3VB"] {
+            let c = at(&t, m, m, w);
+            assert!(
+                c.added_mass_spread < 0.02 * c.added_mass && c.damping_spread < 0.05 * c.damping,
+                "{c:?}"
+            );
+        }
+    }
 }
 
 #[test]
