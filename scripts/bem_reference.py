@@ -18,21 +18,28 @@ B_rs = B_sr and a positive damping of every mode. A frequency whose solution bre
 damping) is left out with a message on stderr. In water 15 m deep under this barge that
 happens at 1.8 and 2.0 rad/s with Capytaine 3.0's finite-depth Green functions, lid or not.
 
+Each frequency is also checked for energy: every mode's damping, taken from the hull
+pressure, over the energy its far field carries (the Kochin function's square summed
+over the directions) must be within 5 % of the other modes' (the factor between the two
+depends on the frequency and depth, not on the mode). Under the 15 m barge at 1.6 rad/s
+Capytaine's finite-depth Green function puts heave 16 % below the others (its far field
+is right: within 1 % of the plate solution's below), a fault of the bottom's terms that
+shows in the one mode that displaces water.
+
 `--seabed-plate MARGIN` models the bottom instead as a fixed, closed plate (`--plate-
 thickness`, 2 m) whose top lies at -depth and reaches MARGIN metres beyond the hull on
 every side, in deep water, so that only the deep-water Green function is used. It is
-meant for short waves (tanh kd near 1), which do not feel the plate's edges: the bottom
-then acts on the near field under the hull, which is what it changes. With several
-margins each is solved and the mean is written, half the range in the spread columns.
-At 1.6 rad/s under this barge (1.5 m panels) the plate gives the finite-depth Green
-function's added masses within 0.3 %, and heave's far-field wave (the Kochin function's
-energy) within 1 %, but a heave damping 23 % higher: the finite-depth solution's heave
-damping is not the energy its own far field carries (ratio 0.81 of the deep-water and
-plate solutions'), where its pitch damping is within 4 % of it.
+meant for short waves (tanh kd near 1), which hardly feel the plate's edges: the bottom
+then acts on the near field under the hull, which is what it changes (A_33 +12 % on deep
+water at 1.6 rad/s under this barge). With several margins each is solved and the mean
+is written, half the range in the spread columns. Under this barge in 15 m the plate
+gives the finite-depth Green function's added masses within 0.3 % at 1.6 rad/s, and
+energy ratios within 0.7 % of each other at 1.2-1.8 rad/s.
 
     hydroelastic modes cases/barge-quick.toml --json > modes.json
-    python3 scripts/bem_reference.py modes.json --breadth 14 --draft 5.575 \
-        --depth 15 --omega 1.6 1.8 2.0 --rho 1025 > cases/reference/barge-quick-bem.csv
+    python3 scripts/bem_reference.py modes.json --breadth 14 --draft 5.575 --depth 15 \
+        --rho 1025 --panel 1.0 --omega 1.2 1.6 1.8 2.0 --seabed-plate 30 60 90 \
+        --plate-panel 4 > cases/reference/barge-15m-bem.csv
 """
 
 import argparse
@@ -125,18 +132,26 @@ def main():
     for omega in a.omega:
         # one solution per plate margin (one body without a plate)
         solutions = []
+        problems = []
         for body in bodies:
             A, B = {}, {}
+            energy_ratio = {}
             for r in names:
                 pb = cpt.RadiationProblem(body=body, radiating_dof=r, omega=omega,
                                           water_depth=depth, rho=rho, g=g)
-                result = solver.solve(pb, keep_details=False)
+                result = solver.solve(pb, keep_details=True)
                 for s in names:
                     A[r, s] = float(result.added_masses[s])
                     B[r, s] = float(result.radiation_dampings[s])
+                energy_ratio[r] = B[r, r] / far_field_energy(result)
             solutions.append((A, B))
+            median = float(np.median(list(energy_ratio.values())))
+            print(f"omega = {omega}: damping over far-field energy, on the modes' median: "
+                  + ", ".join(f"{r} {v / median:.4f}" for r, v in energy_ratio.items()),
+                  file=sys.stderr)
+            problems += check_energy(energy_ratio)
         A, B, dA, dB = mean_and_half_range(names, solutions)
-        problems = check(names, A, B)
+        problems = check(names, A, B) + problems
         if problems:
             what = "kept (--keep-failing)" if a.keep_failing else "left out"
             print(f"omega = {omega}: {what}, the solution is not a potential-flow one: "
@@ -187,6 +202,33 @@ def mean_and_half_range(names, solutions):
     dA = {k: 0.5 * (max(v) - min(v)) for k, v in out[0].items()}
     dB = {k: 0.5 * (max(v) - min(v)) for k, v in out[1].items()}
     return A, B, dA, dB
+
+
+def far_field_energy(result):
+    """The radiated energy of a solution, up to a factor that depends on the frequency
+    and depth but not on the mode: the integral of its Kochin function's square over
+    the directions (720 of them)."""
+    from capytaine.post_pro import compute_kochin
+    theta = np.linspace(0.0, 2.0 * np.pi, 721)[:-1]
+    h = compute_kochin(result, theta)
+    return float(np.sum(np.abs(h) ** 2) * (theta[1] - theta[0]))
+
+
+# How far the modes' damping over far-field energy may differ at one frequency. A
+# damping the hull pressure gives that is not the energy the waves carry away shows
+# as one mode's ratio off the others': Capytaine 3.0's finite-depth Green function at
+# 1.6 rad/s under the 15 m barge, heave 19 % below pitch. The Kochin sum itself is
+# coarse in short waves (2-3 % between modes at 2.0 rad/s on 1 m panels).
+ENERGY_TOLERANCE = 0.05
+
+
+def check_energy(ratio):
+    """What breaks the energy balance: a mode whose damping over far-field energy is
+    more than ENERGY_TOLERANCE off the others' median (empty when none is)."""
+    median = float(np.median(list(ratio.values())))
+    return [f"B({r},{r}) is {v / median - 1:+.1%} off the energy its far field carries "
+            f"(against the other modes' ratio)"
+            for r, v in ratio.items() if abs(v / median - 1) > ENERGY_TOLERANCE]
 
 
 def check(names, A, B):

@@ -86,10 +86,10 @@ fn the_15_m_reference_is_symmetric_reciprocal_and_complete() {
 
 #[test]
 fn the_paper_depth_reference_is_symmetric_reciprocal_and_complete() {
-    // the paper's depths (61.64 m at 0.6, 30.69 m above); 0.2, 0.4, 1.8 and 2.0 rad/s
-    // fail the script's checks and are left out
+    // the paper's depths (61.64 m at 0.6, 30.69 m above; 1.2-1.8 rad/s with the seabed
+    // plate); 0.2 and 0.4 rad/s fail the script's checks, 2.0 is not computed
     let t = table("barge-paper-bem.csv");
-    check_symmetric_reciprocal_and_complete(&t, &[0.6, 0.8, 1.0, 1.2, 1.4, 1.6]);
+    check_symmetric_reciprocal_and_complete(&t, &[0.6, 0.8, 1.0, 1.2, 1.4, 1.6, 1.8]);
     // heave damping peaks in the paper's range and falls towards short waves
     let b = |w: f64| at(&t, "heave", "heave", w).damping;
     assert!(
