@@ -23,8 +23,8 @@ pressure, over the energy its far field carries (the Kochin function's square su
 over the directions) must be within 5 % of the other modes' (the factor between the two
 depends on the frequency and depth, not on the mode). Under the 15 m barge at 1.6 rad/s
 Capytaine's finite-depth Green function puts heave 16 % below the others (its far field
-is right: within 1 % of the plate solution's below), a fault of the bottom's terms that
-shows in the one mode that displaces water.
+is right: within 1 % of the plate solution's below); heave is the one mode that
+displaces water.
 
 `--seabed-plate MARGIN` models the bottom instead as a fixed, closed plate (`--plate-
 thickness`, 2 m) whose top lies at -depth and reaches MARGIN metres beyond the hull on
