@@ -145,11 +145,10 @@ def main():
                     B[r, s] = float(result.radiation_dampings[s])
                 energy_ratio[r] = B[r, r] / far_field_energy(result)
             solutions.append((A, B))
-            median = float(np.median(list(energy_ratio.values())))
+            relative = on_median(energy_ratio)
             print(f"omega = {omega}: damping over far-field energy, on the modes' median: "
-                  + ", ".join(f"{r} {v / median:.4f}" for r, v in energy_ratio.items()),
-                  file=sys.stderr)
-            problems += check_energy(energy_ratio)
+                  + ", ".join(f"{r} {v:.4f}" for r, v in relative.items()), file=sys.stderr)
+            problems += check_energy(relative)
         A, B, dA, dB = mean_and_half_range(names, solutions)
         problems = check(names, A, B) + problems
         if problems:
@@ -193,14 +192,13 @@ def barge_body(cpt, spec, a, hull, lid, margin):
 
 def mean_and_half_range(names, solutions):
     """The mean of the solutions' A and B, and half their range (zero for one)."""
-    out = []
-    for which in (0, 1):
-        values = {(r, s): [sol[which][r, s] for sol in solutions] for r in names for s in names}
-        out.append(values)
-    A = {k: float(np.mean(v)) for k, v in out[0].items()}
-    B = {k: float(np.mean(v)) for k, v in out[1].items()}
-    dA = {k: 0.5 * (max(v) - min(v)) for k, v in out[0].items()}
-    dB = {k: 0.5 * (max(v) - min(v)) for k, v in out[1].items()}
+    keys = [(r, s) for r in names for s in names]
+    A, B, dA, dB = {}, {}, {}, {}
+    for k in keys:
+        a = [sol[0][k] for sol in solutions]
+        b = [sol[1][k] for sol in solutions]
+        A[k], B[k] = float(np.mean(a)), float(np.mean(b))
+        dA[k], dB[k] = 0.5 * (max(a) - min(a)), 0.5 * (max(b) - min(b))
     return A, B, dA, dB
 
 
@@ -217,18 +215,25 @@ def far_field_energy(result):
 # How far the modes' damping over far-field energy may differ at one frequency. A
 # damping the hull pressure gives that is not the energy the waves carry away shows
 # as one mode's ratio off the others': Capytaine 3.0's finite-depth Green function at
-# 1.6 rad/s under the 15 m barge, heave 19 % below pitch. The Kochin sum itself is
-# coarse in short waves (2-3 % between modes at 2.0 rad/s on 1 m panels).
+# 1.6 rad/s under the 15 m barge, heave 16 % below the modes' median on 1 m panels.
+# Panels too coarse for the wave show too: at 2.0 rad/s the plate solution's modes
+# are 6 % apart on 1 m panels, 0.5 % on 0.75 m.
 ENERGY_TOLERANCE = 0.05
 
 
-def check_energy(ratio):
-    """What breaks the energy balance: a mode whose damping over far-field energy is
-    more than ENERGY_TOLERANCE off the others' median (empty when none is)."""
+def on_median(ratio):
+    """Each mode's ratio over the modes' median."""
     median = float(np.median(list(ratio.values())))
-    return [f"B({r},{r}) is {v / median - 1:+.1%} off the energy its far field carries "
+    return {r: v / median for r, v in ratio.items()}
+
+
+def check_energy(relative):
+    """What breaks the energy balance: a mode whose damping over far-field energy is
+    more than ENERGY_TOLERANCE off the modes' median (`relative`, from on_median;
+    empty when none is)."""
+    return [f"B({r},{r}) is {v - 1:+.1%} off the energy its far field carries "
             f"(against the other modes' ratio)"
-            for r, v in ratio.items() if abs(v / median - 1) > ENERGY_TOLERANCE]
+            for r, v in relative.items() if abs(v - 1) > ENERGY_TOLERANCE]
 
 
 def check(names, A, B):

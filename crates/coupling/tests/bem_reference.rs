@@ -65,14 +65,13 @@ fn check_symmetric_reciprocal_and_complete(t: &[Coefficient], omegas: &[f64]) {
 fn the_15_m_reference_is_symmetric_reciprocal_and_complete() {
     // the bottom as a seabed plate in deep water (scripts/bem_reference.py
     // --seabed-plate): Capytaine 3.0's finite-depth Green functions break reciprocity
-    // at 1.8 and 2.0 rad/s in 15 m of water, and miss a fifth of the heave damping at 1.6
+    // at 1.8 and 2.0 rad/s in 15 m of water, and miss a sixth of the heave damping at 1.6
     let t = table("barge-15m-bem.csv");
     check_symmetric_reciprocal_and_complete(&t, &[1.2, 1.6, 1.8, 2.0]);
-    // in short waves the heave damping falls with the frequency, and the added mass
-    // stays above its deep-water value (the bottom under the keel)
+    // in short waves the heave damping falls with the frequency
     let b = |w: f64| at(&t, "heave", "heave", w).damping;
     assert!(b(1.2) > b(1.6) && b(1.6) > b(1.8) && b(1.8) > b(2.0));
-    // the margin spread (three plate sizes) is a small part of every diagonal term
+    // the margin spread (the plate sizes) is a small part of every diagonal term
     for w in [1.2, 1.6, 1.8, 2.0] {
         for m in ["heave", "pitch", "2VB", "3VB"] {
             let c = at(&t, m, m, w);
