@@ -102,22 +102,26 @@ impl NumericCsv {
 mod tests {
     use super::NumericCsv;
 
-    fn write(name: &str, text: &str) -> std::path::PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("hydroelastic-numeric-csv-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join(name);
+    /// Reads `text` as a CSV file named `name`, written to the temporary folder and
+    /// removed once read.
+    fn read(name: &str, text: &str) -> anyhow::Result<NumericCsv> {
+        let path = std::env::temp_dir().join(format!(
+            "hydroelastic-numeric-csv-{}-{name}",
+            std::process::id()
+        ));
         std::fs::write(&path, text).unwrap();
-        path
+        let table = NumericCsv::read(&path);
+        std::fs::remove_file(&path).unwrap();
+        table
     }
 
     #[test]
     fn columns_are_found_by_their_header_wherever_they_stand() {
-        let path = write(
+        let mut t = read(
             "named.csv",
             "time,q_heave,F_rest_heave,energy\n0.0,1.0,NaN,5\n0.5,2.0,3.5,6e-1\n1.0,3.0,4.5,7\n",
-        );
-        let mut t = NumericCsv::read(&path).unwrap();
+        )
+        .unwrap();
         assert_eq!(t.column("q_heave").unwrap(), &[1.0, 2.0, 3.0]);
         assert_eq!(t.column("energy").unwrap(), &[5.0, 0.6, 7.0]);
         assert!(t.column("F_rest_heave").unwrap()[0].is_nan());
@@ -130,11 +134,11 @@ mod tests {
 
     #[test]
     fn window_means_take_the_rows_inside_the_window_by_column_name() {
-        let path = write(
+        let t = read(
             "powers.csv",
             "time,alpha,body\n0.0,10,1\n1.0,2,3\n2.0,4,5\n3.0,100,7\n",
-        );
-        let t = NumericCsv::read(&path).unwrap();
+        )
+        .unwrap();
         assert_eq!(
             t.window_means((1.0, 2.0), &["body", "alpha"]).unwrap(),
             Some(vec![4.0, 3.0])
@@ -150,8 +154,8 @@ mod tests {
 
     #[test]
     fn a_cell_that_is_not_a_number_is_named_by_row_and_column() {
-        let path = write("bad.csv", "time,q_2VB\n0.0,1.0\n0.1,oops\n");
-        let err = format!("{:#}", NumericCsv::read(&path).err().unwrap());
+        let bad = read("bad.csv", "time,q_2VB\n0.0,1.0\n0.1,oops\n");
+        let err = format!("{:#}", bad.err().unwrap());
         assert!(err.contains("row 3 of column q_2VB"), "{err}");
         assert!(err.contains("\"oops\""), "{err}");
     }

@@ -1,7 +1,9 @@
 //! Helpers shared by the end-to-end tests (each test binary uses some of them).
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::ffi::OsStr;
+use std::ops::Deref;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The built `hydroelastic` binary, ready for arguments.
@@ -10,15 +12,49 @@ pub fn bin() -> Command {
 }
 
 /// An empty folder `hydroelastic-<prefix>-<name>-<pid>` under the system's temporary
-/// folder, emptied first if a previous run left it.
-pub fn temp_dir(prefix: &str, name: &str) -> PathBuf {
+/// folder, emptied first if a previous run left it. It is removed when the value is
+/// dropped, unless the test is failing: then it is kept for inspection and its path is
+/// printed.
+pub fn temp_dir(prefix: &str, name: &str) -> TempDir {
     let d = std::env::temp_dir().join(format!(
         "hydroelastic-{prefix}-{name}-{}",
         std::process::id()
     ));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
-    d
+    TempDir(d)
+}
+
+/// A test's scratch folder (see [`temp_dir`]); reads as the `Path` it holds.
+pub struct TempDir(PathBuf);
+
+impl Deref for TempDir {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<Path> for TempDir {
+    fn as_ref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<OsStr> for TempDir {
+    fn as_ref(&self) -> &OsStr {
+        self.0.as_os_str()
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            eprintln!("kept the failed test's folder {}", self.0.display());
+        } else {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
 }
 
 /// The case text with its mDBC boundary at h = 2 dx and 4 wall layers replaced by plain

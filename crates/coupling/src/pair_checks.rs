@@ -302,6 +302,7 @@ mod tests {
             std::fs::read_to_string(&path).unwrap().trim(),
             CSV_HEADER.join(",")
         );
+        std::fs::remove_file(&path).unwrap();
         let line = describe(h2);
         assert!(
             line.contains("A_heave,2VB and A_2VB,heave are 20.0 % apart")

@@ -389,6 +389,7 @@ fn csv_and_wamit_tables_round_trip() {
         assert!((b.added_mass - r.added_mass).abs() < 1e-5 * r.added_mass.abs());
         assert!((b.damping - r.damping).abs() < 1e-5 * r.damping.abs());
     }
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// The window of a forced body's mean power (and of a first harmonic) is cut to whole
