@@ -134,9 +134,18 @@ where
             ),
         }
         .map_err(|e| anyhow!("{e:?}"))?;
-        anno.label(s.name.clone()).legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-        });
+        // the legend shows each series as it is drawn
+        let style = s.style;
+        anno.label(s.name.clone())
+            .legend(move |(x, y)| match style {
+                Style::Line => {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)).into_dyn()
+                }
+                Style::Markers => Circle::new((x + 10, y), 4, colour.filled()).into_dyn(),
+                Style::HollowMarkers => {
+                    Circle::new((x + 10, y), 5, colour.stroke_width(2)).into_dyn()
+                }
+            });
     }
     c.configure_series_labels()
         .background_style(WHITE.mix(0.8))
@@ -263,4 +272,39 @@ pub fn write_field(path: &Path, map: &FieldMap) -> Result<()> {
         draw_field(BitMapBackend::new(path, size).into_drawing_area(), map)
     }
     .map_err(|e| anyhow!("cannot draw {}: {e}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Chart, Series, Style, write_chart};
+
+    /// The SVG of a chart with one series of three points in `style`.
+    fn svg_of(style: Style) -> String {
+        let path = std::env::temp_dir().join(format!(
+            "hydroelastic-plot-{style:?}-{}.svg",
+            std::process::id()
+        ));
+        let chart = Chart {
+            title: "t".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            series: vec![Series {
+                name: "s".into(),
+                points: vec![(0.0, 1.0), (1.0, 2.0), (2.0, 1.5)],
+                style,
+            }],
+        };
+        write_chart(&path, &chart).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        text
+    }
+
+    #[test]
+    fn the_legend_draws_a_series_as_the_chart_does() {
+        // three points and the legend's sample
+        assert_eq!(svg_of(Style::Markers).matches("<circle").count(), 4);
+        assert_eq!(svg_of(Style::HollowMarkers).matches("<circle").count(), 4);
+        assert_eq!(svg_of(Style::Line).matches("<circle").count(), 0);
+    }
 }
