@@ -133,7 +133,9 @@ def main():
         # one solution per plate margin (one body without a plate)
         solutions = []
         problems = []
-        for body in bodies:
+        for body, margin in zip(bodies, margins):
+            # which solution a line is about, when there are several
+            label = "" if margin is None else f", plate margin {margin} m"
             A, B = {}, {}
             energy_ratio = {}
             for r in names:
@@ -146,9 +148,9 @@ def main():
                 energy_ratio[r] = B[r, r] / far_field_energy(result)
             solutions.append((A, B))
             relative = on_median(energy_ratio)
-            print(f"omega = {omega}: damping over far-field energy, on the modes' median: "
+            print(f"omega = {omega}{label}: damping over far-field energy, on the modes' median: "
                   + ", ".join(f"{r} {v:.4f}" for r, v in relative.items()), file=sys.stderr)
-            problems += check_energy(relative)
+            problems += [p + label for p in check_energy(relative)]
         A, B, dA, dB = mean_and_half_range(names, solutions)
         problems = check(names, A, B) + problems
         if problems:
