@@ -15,11 +15,12 @@
 #
 # The sharp section's linear loss at its bilges (README, "The sharp bilge's linear
 # loss"): small amplitude on the α = 0 shifting scheme in the 5 m tank, T/8 to T/32,
-# where a loss that falls as dx^(1/3), dx^(2/3) or dx would fall to 0.63, 0.40 or 0.25
-# of T/8's:
+# where a loss that falls as dx^(1/3), dx^(2/3), dx or dx² would fall to 0.63, 0.40,
+# 0.25 or 0.06 of T/8's (ω' = 1.0; OMEGA=2.5057 for 0.8):
 #   CASE=cases/heave-rectangle-shifting.toml OMEGA=3.1321 AMPLITUDE=0.025 TANK_DEPTH=5.0 \
 #     DX="0.125 0.0625 0.041666666666666664 0.03125" JOB_LIMIT=200
-# (on one CPU core: T/6 b' 0.149 in 19 minutes, T/8 b' 0.152 in 61; potential flow 0.100.)
+# (on one CPU core, b' at T/6 and T/8: 0.149 and 0.152 at ω' = 1.0, in 19 and 61 minutes,
+# potential flow 0.100; 0.290 and 0.260 at 0.8, in 43 and 98 minutes, potential flow 0.213.)
 #
 # Uses .gpu-bench/hydroelastic where scripts/gpu-bench-prepare.sh left it (carry
 # [".gpu-bench", ".gl"]), else builds. Environment: DX (the spacings, default
