@@ -62,13 +62,12 @@ struct RunArgs {
     threads: Option<usize>,
 }
 
-/// Loads a case for a run command: threads set, `--backend` applied, output folder.
+/// Loads a case for a run command: `--backend` applied, output folder.
 fn prepare_run(
     path: &std::path::Path,
     run: &RunArgs,
     backend: &Option<String>,
 ) -> anyhow::Result<(Case, PathBuf)> {
-    set_threads(run.threads)?;
     let mut case = Case::load(path)?;
     apply_backend(&mut case, backend)?;
     let out = run.out.clone().unwrap_or_else(|| default_out(&case));
@@ -186,6 +185,10 @@ enum Validation {
         /// Density diffusion: fourtakas, molteni, antuono or none.
         #[arg(long, default_value = "fourtakas")]
         diffusion: String,
+        /// Run as a quasi-2-D periodic slab (3-D, one particle layer, its kernel
+        /// images) instead of native 2-D.
+        #[arg(long)]
+        slab: bool,
         /// No progress display.
         #[arg(long)]
         quiet: bool,
@@ -196,8 +199,12 @@ enum Validation {
         #[arg(long, default_value_t = 40)]
         resolution: usize,
         /// Run in 3-D (a tank as wide as the column, halved by a symmetry plane).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "slab")]
         three_d: bool,
+        /// Run as a quasi-2-D periodic slab (3-D, one particle layer, its kernel
+        /// images) instead of native 2-D.
+        #[arg(long)]
+        slab: bool,
         /// Smoothing length over particle spacing, h/dx [1.3, the solver's default;
         /// the reference code's coefh = 1.3 means h = 1.3·√3 dx = 2.25 dx].
         #[arg(long)]
@@ -242,16 +249,24 @@ enum Validation {
         /// they moved (Lind et al.'s Taylor correction; fluid.shifting_correction).
         #[arg(long)]
         shifting_correction: bool,
+        /// Run as a quasi-2-D periodic slab (3-D, one particle layer, its kernel
+        /// images) instead of native 2-D.
+        #[arg(long)]
+        slab: bool,
         /// No progress display.
         #[arg(long)]
         quiet: bool,
     },
-    /// Quasi-2-D heaving rectangle B/T = 2: added mass, damping and radiated wave
-    /// against potential flow (shared/reference/README.md §4).
+    /// 2-D heaving rectangle B/T = 2: added mass, damping and radiated wave against
+    /// potential flow (shared/reference/README.md §4).
     HeaveRectangle {
         /// Particle spacing [the case's, 0.1 m = T/10].
         #[arg(long)]
         dx: Option<f64>,
+        /// Run as a quasi-2-D periodic slab (3-D, one particle layer, its kernel
+        /// images) instead of native 2-D.
+        #[arg(long)]
+        slab: bool,
         /// Non-dimensional frequencies ω' = ω √(B/2g).
         #[arg(long, value_delimiter = ',', default_values_t = [0.6, 0.8, 1.0])]
         omega: Vec<f64>,
@@ -343,6 +358,22 @@ enum BenchCase {
     },
 }
 
+impl Command {
+    /// The worker threads the command asks for (`--threads`), if any.
+    fn threads(&self) -> Option<usize> {
+        match self {
+            Command::Simulate { run, .. }
+            | Command::Run { run, .. }
+            | Command::Couple { run, .. } => run.threads,
+            Command::Sweep { threads, .. } => *threads,
+            Command::Bench {
+                case: BenchCase::DamBreak { threads, .. } | BenchCase::Large { threads, .. },
+            } => *threads,
+            _ => None,
+        }
+    }
+}
+
 fn set_threads(threads: Option<usize>) -> anyhow::Result<()> {
     if let Some(n) = threads {
         if n == 0 {
@@ -396,9 +427,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             progress_every,
             reanalyse,
             quiet,
-            threads,
+            threads: _,
         } => {
-            set_threads(threads)?;
             if jobs == 0 {
                 anyhow::bail!("--jobs must be at least 1");
             }
@@ -441,9 +471,16 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 dx,
                 duration,
                 diffusion,
+                slab,
                 quiet,
             } => {
-                commands::validate::still_water(dx, duration, diffusion_arg(&diffusion)?, quiet)?;
+                commands::validate::still_water(
+                    dx,
+                    duration,
+                    diffusion_arg(&diffusion)?,
+                    slab,
+                    quiet,
+                )?;
             }
             Validation::StandingWave {
                 dx,
@@ -456,6 +493,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 h_coefficient,
                 shifting,
                 shifting_correction,
+                slab,
                 quiet,
             } => {
                 for (name, v) in [
@@ -487,6 +525,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                         h_coefficient,
                         shifting,
                         shifting_correction,
+                        slab,
                     },
                     viscosity,
                     quiet,
@@ -495,21 +534,33 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             Validation::DamBreak {
                 resolution,
                 three_d,
+                slab,
                 h_coefficient,
                 quiet,
             } => {
                 if resolution < 4 {
                     anyhow::bail!("--resolution must be at least 4 particles across the column");
                 }
-                commands::validate::dam_break(resolution, three_d, h_coefficient, quiet)?;
+                let layout = if three_d {
+                    fluid_sph::cases::Layout::ThreeD {
+                        width: 0.146,
+                        half: true,
+                    }
+                } else if slab {
+                    fluid_sph::cases::Layout::Slab { layers: 1 }
+                } else {
+                    fluid_sph::cases::Layout::Plane
+                };
+                commands::validate::dam_break(resolution, layout, h_coefficient, quiet)?;
             }
             Validation::HeaveRectangle {
                 dx,
+                slab,
                 omega,
                 out,
                 quiet,
             } => {
-                commands::validate::heave_rectangle(dx, &omega, &out, quiet)?;
+                commands::validate::heave_rectangle(dx, slab, &omega, &out, quiet)?;
             }
             Validation::HeaveDecay {
                 dx,
@@ -534,12 +585,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 BenchCase::DamBreak {
                     particles,
                     steps,
-                    threads,
+                    threads: _,
                     backend,
                     shifting,
                 },
         } => {
-            set_threads(threads)?;
             let b = commands::bench::backends(&backend)?;
             commands::bench::dam_break(&particles, steps.max(2), &b, &shifting)?;
         }
@@ -548,12 +598,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 BenchCase::Large {
                     particles,
                     steps,
-                    threads,
+                    threads: _,
                     backend,
                     shifting,
                 },
         } => {
-            set_threads(threads)?;
             let b = commands::bench::backends(&backend)?;
             commands::bench::large(particles, steps.max(2), &b, &shifting)?;
         }
@@ -562,7 +611,13 @@ fn run(cli: Cli) -> anyhow::Result<()> {
 }
 
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
+    let cli = Cli::parse();
+    // The command runs on one of the pool's worker threads, so that the solver's
+    // parallel loops start there and the workers steal from it, instead of the main
+    // thread handing every loop to the pool and sleeping until it is done (a thread
+    // switch per loop, a quarter of a small 2-D run's time on one thread).
+    let outcome = set_threads(cli.command.threads()).and_then(|()| rayon::scope(|_| run(cli)));
+    match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");

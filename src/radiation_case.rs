@@ -36,7 +36,11 @@ impl RadiationCase {
             "the case has no [radiation] table (modes, frequencies, amplitude, [radiation.tank])",
         )?;
         let water = case.water()?;
-        let scheme = case.scheme_with_water()?;
+        let scheme = coupling::section_space::settle_dimensions(
+            case.scheme_with_water()?,
+            spec.section_layers.is_some(),
+            "radiation.section_layers",
+        )?;
         let (modes, kinematics) = if spec.section_layers.is_some() {
             if spec.modes.iter().any(|m| m != "heave") {
                 bail!(

@@ -197,7 +197,10 @@ impl FluidTables {
                 if !self.blocks.is_empty() || self.tank.is_some() {
                     bail!("particles.csv replaces [tank] and [[blocks]]; give one or the other");
                 }
-                read_particle_file(&base.join(&p.csv), scheme.density * dx.powi(3))?
+                read_particle_file(
+                    &base.join(&p.csv),
+                    scheme.density * scheme.dimensions().lattice_volume(dx),
+                )?
             }
             None => Particles::default(),
         };
@@ -223,10 +226,9 @@ impl FluidTables {
                 &mut parts,
                 &lattice(b.min, b.max, dx),
                 Kind::Fluid,
-                &c.eos,
+                &c,
                 g0,
                 surface,
-                dx,
             );
         }
         if let Some(t) = &self.tank {
@@ -248,10 +250,9 @@ impl FluidTables {
                 t.max,
                 t.layers,
                 t.faces()?,
-                &c.eos,
+                &c,
                 g0,
                 surface,
-                dx,
             );
         }
         Ok(Setup {

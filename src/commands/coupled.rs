@@ -126,7 +126,11 @@ fn plan(case: &Case) -> Result<CoupledPlan> {
         "the case has no [coupled] table (modes, duration, design_omega, [coupled.tank])",
     )?;
     let water = case.water()?;
-    let scheme = case.scheme_with_water()?;
+    let scheme = coupling::section_space::settle_dimensions(
+        case.scheme_with_water()?,
+        spec.section_layers.is_some(),
+        "coupled.section_layers",
+    )?;
     let g = water.gravity;
     let hull = case.box_hull()?;
     if hull.section != coupling::SectionShape::Box {
@@ -197,7 +201,15 @@ fn plan(case: &Case) -> Result<CoupledPlan> {
         (s, case.modes()?.displacement_model())
     };
     let layout = match spec.section_layers {
-        Some(n) => TankLayout::section(&hull, &spec.tank, spec.design_omega, g, scheme.dx, n),
+        Some(n) => TankLayout::section(
+            &hull,
+            &spec.tank,
+            spec.design_omega,
+            g,
+            scheme.dx,
+            n,
+            scheme.dimensions(),
+        ),
         None => TankLayout::barge(&hull, &spec.tank, spec.design_omega, g, scheme.dx),
     }
     .map_err(anyhow::Error::from)?;
@@ -234,7 +246,7 @@ pub fn check(case: &Case) -> Result<()> {
         l.depth,
         n,
         p.spec.duration,
-        l.slab.is_some(),
+        crate::commands::radiation::FluidSpace::of(l),
     );
     let (c0, dt, steps) = (e.c0, e.dt, e.steps);
     println!(

@@ -1760,6 +1760,31 @@ pub(crate) fn three_d_particle_steps_per_second(h_coefficient: f64) -> f64 {
 /// re-measured since: for mDBC slabs the estimate is now on the slow side.
 pub(crate) const SLAB_PARTICLE_STEPS_PER_SECOND: f64 = 2.5e5;
 
+/// Particle-steps per second of a native 2-D run (`fluid.dimensions = 2`) on the same
+/// machine: about 50 neighbours within 2h = 4 dx against the slab's 270 with images.
+/// Measured by `hydroelastic bench section` on the default case at T/4 and T/8 (README,
+/// "Native 2-D"), one thread.
+pub(crate) const PLANE_PARTICLE_STEPS_PER_SECOND: f64 = 1.0e6;
+
+/// Where a run's fluid lives, for its cost: a 3-D tank, a quasi-2-D periodic slab, or
+/// the plane of a native 2-D run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum FluidSpace {
+    ThreeD,
+    Slab,
+    Plane,
+}
+
+impl FluidSpace {
+    pub(crate) fn of(layout: &coupling::TankLayout) -> Self {
+        match (layout.slab.is_some(), layout.planar) {
+            (_, true) => FluidSpace::Plane,
+            (true, false) => FluidSpace::Slab,
+            (false, false) => FluidSpace::ThreeD,
+        }
+    }
+}
+
 /// The cost of particle shifting (`fluid.shifting`) as a factor on a run's time: the
 /// first 1.5 s of the default case took 1.83 times as long with it as without (two
 /// single-thread runs side by side; README, "The rectangle with mDBC at h = 2 dx").
@@ -1772,7 +1797,7 @@ impl RunEstimate {
         depth: f64,
         particles: usize,
         duration: f64,
-        slab: bool,
+        space: FluidSpace,
     ) -> Self {
         let h = scheme.h_coefficient * scheme.dx;
         let c0 = scheme.speed_of_sound(depth);
@@ -1787,10 +1812,10 @@ impl RunEstimate {
             steps,
             memory: 272.0 * particles as f64,
             seconds: particles as f64 * steps
-                / if slab {
-                    SLAB_PARTICLE_STEPS_PER_SECOND
-                } else {
-                    three_d_particle_steps_per_second(scheme.h_coefficient)
+                / match space {
+                    FluidSpace::Plane => PLANE_PARTICLE_STEPS_PER_SECOND,
+                    FluidSpace::Slab => SLAB_PARTICLE_STEPS_PER_SECOND,
+                    FluidSpace::ThreeD => three_d_particle_steps_per_second(scheme.h_coefficient),
                 }
                 * if scheme.shifting.is_some() {
                     SHIFTING_COST
@@ -1951,7 +1976,7 @@ pub fn check(case: &Case) -> Result<()> {
         let l = &run.layout;
         let (nf, nw, nb) = l.particle_counts();
         let n = nf + nw + nb;
-        let e = RunEstimate::new(&rc.scheme, l.depth, n, run.duration, l.slab.is_some());
+        let e = RunEstimate::new(&rc.scheme, l.depth, n, run.duration, FluidSpace::of(l));
         let (c0, dt, steps, mem, secs) = (e.c0, e.dt, e.steps, e.memory, e.seconds);
         println!(
             "{:<14} {:>8.2} {:>7.2} {:>6.2} {:>7.1} {:>9.1} {:>9.1} {:>8} {:>9} {:>9.2e} {:>8.0} {:>9.1}M {:>8.1}h  {:.1}–{:.1} ({:.1} periods)",
@@ -2138,9 +2163,9 @@ mod tests {
             h_coefficient: 2.0,
             ..fluid_sph::SchemeSpec::with_dx(0.25)
         };
-        let plain = RunEstimate::new(&scheme, 5.0, 3_000, 20.0, true);
+        let plain = RunEstimate::new(&scheme, 5.0, 3_000, 20.0, FluidSpace::Slab);
         scheme.shifting = Some(2.0);
-        let shifted = RunEstimate::new(&scheme, 5.0, 3_000, 20.0, true);
+        let shifted = RunEstimate::new(&scheme, 5.0, 3_000, 20.0, FluidSpace::Slab);
         assert!((shifted.seconds / plain.seconds - SHIFTING_COST).abs() < 1e-12);
         assert_eq!(
             (shifted.dt, shifted.steps, shifted.memory),

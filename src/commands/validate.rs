@@ -15,14 +15,24 @@ use fluid_sph::{AtRest, DensityDiffusion, Kind, Simulation};
 
 /// Adami et al. (2012) hydrostatic tank at spacing `dx`, for `duration` seconds:
 /// mid-depth pressure against ρ g d, free-surface drift and kinetic energy.
-pub fn still_water(dx: f64, duration: f64, diffusion: DensityDiffusion, quiet: bool) -> Result<()> {
-    let tank = HydrostaticTank::adami(dx);
+pub fn still_water(
+    dx: f64,
+    duration: f64,
+    diffusion: DensityDiffusion,
+    slab: bool,
+    quiet: bool,
+) -> Result<()> {
+    let mut tank = HydrostaticTank::adami(dx);
+    if slab {
+        tank.layout = Layout::Slab { layers: 1 };
+    }
     let mut scheme = tank.scheme();
     scheme.density_diffusion = diffusion;
     let mut sim = Simulation::new(tank.setup(scheme)).map_err(anyhow::Error::from)?;
     let n = sim.particles().len();
     println!(
-        "Adami et al. (2012) tank: 2 × 0.9, g = 1, dx = {dx}, {n} particles, one-layer periodic slab, {diffusion:?} diffusion"
+        "Adami et al. (2012) tank: 2 × 0.9, g = 1, dx = {dx}, {n} particles, {}, {diffusion:?} diffusion",
+        layout_name(tank.layout)
     );
     let fluid_mass: f64 = (0..n)
         .filter(|&i| sim.particles().kind[i] == Kind::Fluid)
@@ -73,23 +83,31 @@ pub fn still_water(dx: f64, duration: f64, diffusion: DensityDiffusion, quiet: b
     Ok(())
 }
 
-/// Koshizuka & Oka (1996) dam break at L/`resolution`, as a slab or in 3-D (a tank as
-/// wide as the column is long, halved by a symmetry plane), against their data and
-/// Martin & Moyce's front speed.
+/// How a validation's layout is named in its output.
+fn layout_name(layout: Layout) -> String {
+    match layout {
+        Layout::Plane => "native 2-D".into(),
+        Layout::Slab { layers } => format!("quasi-2-D periodic slab of {layers} layer(s)"),
+        Layout::ThreeD { width, half } => format!(
+            "3-D tank {width} m wide{}",
+            if half {
+                " (half, symmetry plane at y = 0)"
+            } else {
+                ""
+            }
+        ),
+    }
+}
+
+/// Koshizuka & Oka (1996) dam break at L/`resolution`, in native 2-D, as a slab or in
+/// 3-D (a tank as wide as the column is long, halved by a symmetry plane), against
+/// their data and Martin & Moyce's front speed.
 pub fn dam_break(
     resolution: usize,
-    three_d: bool,
+    layout: Layout,
     h_coefficient: Option<f64>,
     quiet: bool,
 ) -> Result<()> {
-    let layout = if three_d {
-        Layout::ThreeD {
-            width: 0.146,
-            half: true,
-        }
-    } else {
-        Layout::Slab { layers: 1 }
-    };
     let db = DamBreak::koshizuka_oka(resolution, layout);
     let mut scheme = db.scheme();
     if let Some(c) = h_coefficient {
@@ -104,11 +122,7 @@ pub fn dam_break(
     let n = sim.particles().len();
     println!(
         "Koshizuka & Oka (1996) dam break, L = 0.146 m, dx = L/{resolution}, h = {hc} dx, {n} particles, {}",
-        if three_d {
-            "3-D tank 0.146 m wide (half, symmetry plane at y = 0)"
-        } else {
-            "one-layer periodic slab"
-        }
+        layout_name(layout)
     );
     let end_t = 2.6;
     let end = end_t / (2.0 * g / db.column).sqrt();
@@ -199,6 +213,7 @@ impl HeaveCheck {
 /// printing the table, when a criterion is missed.
 pub fn heave_rectangle(
     dx: Option<f64>,
+    slab: bool,
     omega_primes: &[f64],
     out: &std::path::Path,
     quiet: bool,
@@ -215,6 +230,12 @@ pub fn heave_rectangle(
         }
     }
     set_dx(&mut case, dx, hull.draft)?;
+    if slab {
+        case.fluid
+            .as_mut()
+            .expect("the built-in case has [fluid]")
+            .dimensions = Some(fluid_sph::Dimensions::Three);
+    }
     let rad = case
         .radiation
         .as_mut()
@@ -223,8 +244,14 @@ pub fn heave_rectangle(
     crate::builtin::attach_reference(&mut case, out)?;
     let dx = case.fluid()?.dx;
     println!(
-        "Heaving rectangle B/T = 2 (B = {} m, T = {} m), dx = {dx} m, periodic slab; potential flow: shared/reference/README.md §4",
-        hull.breadth, hull.draft
+        "Heaving rectangle B/T = 2 (B = {} m, T = {} m), dx = {dx} m, {}; potential flow: shared/reference/README.md §4",
+        hull.breadth,
+        hull.draft,
+        if slab {
+            "quasi-2-D periodic slab"
+        } else {
+            "native 2-D"
+        }
     );
     let (_, reports) =
         crate::commands::radiation::sweep(&case, None, out, Parallel::SERIAL, false, quiet)?;
@@ -304,6 +331,8 @@ pub struct WaveScheme {
     pub shifting: Option<f64>,
     /// Lind et al.'s Taylor correction of shifted particles (needs `shifting`).
     pub shifting_correction: bool,
+    /// A quasi-2-D periodic slab instead of native 2-D.
+    pub slab: bool,
 }
 
 /// A linear standing wave (λ = `wavelength`, amplitude `amplitude`, half a wavelength
@@ -319,7 +348,10 @@ pub fn standing_wave(
     viscosity: f64,
     quiet: bool,
 ) -> Result<()> {
-    let wave = StandingWave::new(dx, wavelength, amplitude);
+    let mut wave = StandingWave::new(dx, wavelength, amplitude);
+    if choice.slab {
+        wave.dimensions = fluid_sph::Dimensions::Three;
+    }
     let mut base_scheme = fluid_sph::SchemeSpec::with_dx(wave.dx);
     let diffusion = choice.diffusion;
     base_scheme.density_diffusion = diffusion;
@@ -354,7 +386,12 @@ pub fn standing_wave(
         Ok(decay)
     };
     println!(
-        "standing wave: λ = {wavelength} m, a = {amplitude} m, depth {} m, dx = {:.5} m (λ/dx = {:.0}, the spacing nearest --dx {dx} that fills λ), {diffusion:?} diffusion, α = {}, h = {} dx, shifting {:?}, {periods} periods after {:.2} s at rest",
+        "standing wave ({}): λ = {wavelength} m, a = {amplitude} m, depth {} m, dx = {:.5} m (λ/dx = {:.0}, the spacing nearest --dx {dx} that fills λ), {diffusion:?} diffusion, α = {}, h = {} dx, shifting {:?}, {periods} periods after {:.2} s at rest",
+        if choice.slab {
+            "quasi-2-D periodic slab"
+        } else {
+            "native 2-D"
+        },
         wave.depth(),
         wave.dx,
         wavelength / wave.dx,

@@ -21,7 +21,8 @@ use fluid_sph::setup::{
     shell_ghost_offsets,
 };
 use fluid_sph::{
-    Axis, Constants, DampingZone, DomainCondition, Kind, LinearBody, Particles, SchemeSpec, Setup,
+    Axis, Constants, DampingZone, Dimensions, DomainCondition, Kind, LinearBody, Particles,
+    SchemeSpec, Setup,
 };
 use modes::{DisplacementModel, Mode};
 
@@ -171,8 +172,12 @@ pub struct TankLayout {
     pub half: bool,
     /// Mirror plane at the hull's midship section (the 2-D section case).
     pub mirror_x: bool,
-    /// Periodic slab width (the quasi-2-D section case).
+    /// Width of the section case's particle layers in y: the periodic slab's (a
+    /// quasi-2-D section in 3-D), or one spacing for the plane of a native 2-D run.
     pub slab: Option<f64>,
+    /// A native 2-D section run (`fluid.dimensions = 2`): one plane of particles, no
+    /// periodic images, forces per metre of length.
+    pub planar: bool,
     /// How many copies of the simulated body make the whole one (2 per symmetry plane).
     pub symmetry_factor: f64,
     /// Wall and hull particle layers.
@@ -279,6 +284,7 @@ impl TankLayout {
             half: design.half,
             mirror_x: false,
             slab: None,
+            planar: false,
             symmetry_factor: if design.half { 2.0 } else { 1.0 },
             layers: design.layers,
             damping_strength: design.damping_strength,
@@ -287,9 +293,10 @@ impl TankLayout {
         })
     }
 
-    /// The quasi-2-D section layout: a box section of breadth B (along x) and draft T,
-    /// a periodic slab of `slab_layers` particles in y, symmetry plane at midship x = 0.
-    /// Generalised forces come out per metre of length.
+    /// The 2-D section layout: a box section of breadth B (along x) and draft T,
+    /// symmetry plane at midship x = 0; in native 2-D one plane of particles, in 3-D a
+    /// periodic slab of `slab_layers` particles in y. Generalised forces come out per
+    /// metre of length.
     pub fn section(
         hull: &BoxHull,
         design: &TankDesign,
@@ -297,7 +304,17 @@ impl TankLayout {
         gravity: f64,
         dx: f64,
         slab_layers: usize,
+        dimensions: Dimensions,
     ) -> Result<Self, CouplingError> {
+        let planar = dimensions.is_planar();
+        if planar && slab_layers != 1 {
+            return Err(CouplingError::invalid(
+                "radiation.section_layers",
+                format!(
+                    "= {slab_layers} makes a periodic slab of {slab_layers} layers, which needs fluid.dimensions = 3; a native 2-D section has one plane (section_layers = 1)"
+                ),
+            ));
+        }
         let v = Vertical::of(hull, design, omega, gravity, dx)?;
         let half_b = snap(0.5 * hull.breadth, dx);
         if hull.section == SectionShape::Circle {
@@ -349,7 +366,9 @@ impl TankLayout {
             half: false,
             mirror_x: true,
             slab: Some(width),
-            symmetry_factor: 2.0 / width,
+            planar,
+            // a plane's particle masses are per metre already; a slab's per its width
+            symmetry_factor: if planar { 2.0 } else { 2.0 / width },
             layers: design.layers,
             damping_strength: design.damping_strength,
             section: hull.section,
@@ -562,7 +581,7 @@ impl TankLayout {
     /// Domain conditions: symmetry planes and the periodic slab.
     pub fn conditions(&self) -> Vec<DomainCondition> {
         let mut c = Vec::new();
-        if let Some(w) = self.slab {
+        if let Some(w) = self.slab.filter(|_| !self.planar) {
             c.push(DomainCondition::Periodic {
                 axis: Axis::Y,
                 min: 0.0,
@@ -632,6 +651,16 @@ impl TankLayout {
         projection: &[Mode],
         kinematics: DisplacementModel,
     ) -> Result<Setup, CouplingError> {
+        if scheme.dimensions().is_planar() != self.planar {
+            return Err(CouplingError::invalid(
+                "fluid.dimensions",
+                format!(
+                    "= {} does not match the tank, laid out for {}",
+                    scheme.dimensions().count(),
+                    if self.planar { "2-D" } else { "3-D" }
+                ),
+            ));
+        }
         let dx = self.dx;
         let c = Constants::new(scheme, self.depth);
         let g = fluid_sph::setup::initial_gravity(scheme);
@@ -658,17 +687,16 @@ impl TankLayout {
             );
             (fluid, body_pts, body_ghosts)
         };
-        add_points(&mut parts, &fluid, Kind::Fluid, &c.eos, g, self.depth, dx);
+        add_points(&mut parts, &fluid, Kind::Fluid, &c, g, self.depth);
         add_tank_walls(
             &mut parts,
             self.tank_lo,
             self.tank_hi,
             self.layers,
             self.tank_faces(),
-            &c.eos,
+            &c,
             g,
             self.depth,
-            dx,
         );
         let first = parts.len();
         add_boundary_points(
@@ -676,10 +704,9 @@ impl TankLayout {
             &body_pts,
             &body_ghosts,
             Kind::Body,
-            &c.eos,
+            &c,
             g,
             self.depth,
-            dx,
         );
         for (k, i) in (first..parts.len()).enumerate() {
             parts.body[i] = k as u32;

@@ -19,6 +19,7 @@ pub mod radiation;
 pub mod reference;
 pub mod reference_comparison;
 pub mod rest_force;
+pub mod section_space;
 pub mod table;
 pub mod wamit;
 

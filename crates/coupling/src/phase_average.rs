@@ -265,7 +265,16 @@ mod tests {
             section: Default::default(),
             bilge_radius: 0.0,
         };
-        TankLayout::section(&hull, &TankDesign::with_depth(5.0), 2.5057, 9.81, 0.25, 1).unwrap()
+        TankLayout::section(
+            &hull,
+            &TankDesign::with_depth(5.0),
+            2.5057,
+            9.81,
+            0.25,
+            1,
+            fluid_sph::Dimensions::Three,
+        )
+        .unwrap()
     }
 
     #[test]

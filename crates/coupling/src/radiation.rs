@@ -96,9 +96,10 @@ pub struct RadiationSpec {
     /// Wave probes at these distances from the hull's +x face, in wavelengths [none].
     #[serde(default)]
     pub wave_probes: Vec<f64>,
-    /// A quasi-2-D section run: the hull is a box section of breadth B and draft T,
-    /// periodic in y with this many particle layers, halved at midship; heave only,
-    /// coefficients per metre of length.
+    /// A 2-D section run: the hull is a box section of breadth B and draft T, halved at
+    /// midship; heave only, coefficients per metre of length. It runs in native 2-D
+    /// (give 1), or with `fluid.dimensions = 3` as a quasi-2-D slab periodic in y with
+    /// this many particle layers.
     #[serde(default)]
     pub section_layers: Option<usize>,
     /// `[radiation.phase_average]`: the flow round a section averaged at fixed phases of
@@ -490,7 +491,15 @@ impl RadiationRun {
         let g = scheme.gravity;
         let layout = match section_layers {
             None => TankLayout::barge(hull, &job.tank, job.omega, g, scheme.dx)?,
-            Some(n) => TankLayout::section(hull, &job.tank, job.omega, g, scheme.dx, n)?,
+            Some(n) => TankLayout::section(
+                hull,
+                &job.tank,
+                job.omega,
+                g,
+                scheme.dx,
+                n,
+                scheme.dimensions(),
+            )?,
         };
         let r = modes
             .iter()

@@ -20,20 +20,11 @@ fn a_heaving_floor_carries_its_layer_as_added_mass_without_damping() {
     let c = Constants::new(&scheme, depth);
     let mut parts = Particles::default();
     let fluid = lattice([0.0, 0.0, 0.0], [lx, dx, depth], dx);
-    add_points(&mut parts, &fluid, Kind::Fluid, &c.eos, 9.81, depth, dx);
+    add_points(&mut parts, &fluid, Kind::Fluid, &c, 9.81, depth);
     let floor = lattice([0.0, 0.0, -2.0 * dx], [lx, dx, 0.0], dx);
     let ghosts: Vec<[f64; 3]> = floor.iter().map(|p| [0.0, 0.0, -2.0 * p[2]]).collect();
     let first = parts.len();
-    add_boundary_points(
-        &mut parts,
-        &floor,
-        &ghosts,
-        Kind::Body,
-        &c.eos,
-        9.81,
-        depth,
-        dx,
-    );
+    add_boundary_points(&mut parts, &floor, &ghosts, Kind::Body, &c, 9.81, depth);
     for (k, i) in (first..parts.len()).enumerate() {
         parts.body[i] = k as u32;
     }

@@ -6,7 +6,7 @@
 //! where the corner was, and a radius that fits the section.
 
 use coupling::{BoxHull, SectionShape, TankDesign, TankLayout};
-use fluid_sph::{Kind, SchemeSpec};
+use fluid_sph::{Dimensions, Kind, SchemeSpec};
 use modes::{DisplacementModel, Mode};
 
 fn hull(section: SectionShape, draft: f64) -> BoxHull {
@@ -22,7 +22,7 @@ fn hull(section: SectionShape, draft: f64) -> BoxHull {
 
 /// The error of laying out a 2-D section of `hull` (which must be refused).
 fn section_refusal(hull: &BoxHull) -> String {
-    TankLayout::section(hull, &design(), 2.5, 9.81, 0.25, 1)
+    TankLayout::section(hull, &design(), 2.5, 9.81, 0.25, 1, Dimensions::Three)
         .unwrap_err()
         .to_string()
 }
@@ -46,6 +46,7 @@ fn built_circle(draft: f64, zc: f64) -> (TankLayout, Option<f64>) {
         9.81,
         dx,
         1,
+        Dimensions::Three,
     )
     .unwrap();
     let scheme = SchemeSpec::with_dx(dx);
@@ -156,7 +157,8 @@ fn rounded(radius: f64) -> BoxHull {
 fn a_rounded_bilge_bends_the_shell_and_lets_the_water_in_to_it() {
     let dx = 0.25;
     let build = |h: &BoxHull| {
-        let layout = TankLayout::section(h, &design(), 2.5, 9.81, dx, 1).unwrap();
+        let layout =
+            TankLayout::section(h, &design(), 2.5, 9.81, dx, 1, Dimensions::Three).unwrap();
         let heave = Mode::heave(1.0);
         let setup = layout
             .build(

@@ -1,8 +1,10 @@
 //! Built-in validation cases: the hydrostatic tank of Adami, Hu & Adams (2012, §6) and
 //! the dam break of Koshizuka & Oka (1996) (`shared/reference/README.md` §2–3), each
-//! as a quasi-2-D periodic slab or in 3-D (optionally halved by a symmetry plane).
+//! in native 2-D, as a quasi-2-D periodic slab, or in 3-D (optionally halved by a
+//! symmetry plane).
 
 use crate::body::LinearBody;
+use crate::dimensions::Dimensions;
 use crate::ghosts::{Axis, DomainCondition};
 use crate::particles::{Kind, Particles};
 use crate::scheme::{Constants, SchemeSpec};
@@ -12,6 +14,8 @@ use crate::simulation::Setup;
 /// How the third dimension is treated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Layout {
+    /// Native 2-D: one plane of particles, the 2-D kernel, masses per metre of y.
+    Plane,
     /// Periodic in y, `layers` particle layers thick (1 is enough: the images make up
     /// the rest of the kernel support).
     Slab {
@@ -31,6 +35,8 @@ pub enum Layout {
 /// Extent in y, faces with walls, and conditions for a layout.
 fn y_layout(layout: Layout, dx: f64) -> ((f64, f64), Faces, Vec<DomainCondition>) {
     match layout {
+        // one lattice layer at y = dx/2, no images
+        Layout::Plane => ((0.0, dx), Faces::OPEN_TOP_PERIODIC_Y, vec![]),
         Layout::Slab { layers } => {
             let w = layers as f64 * dx;
             (
@@ -76,8 +82,24 @@ pub struct HydrostaticTank {
     pub layout: Layout,
 }
 
+impl Layout {
+    /// The space dimensions a run of this layout has.
+    pub fn dimensions(self) -> Dimensions {
+        match self {
+            Layout::Plane => Dimensions::Two,
+            Layout::Slab { .. } | Layout::ThreeD { .. } => Dimensions::Three,
+        }
+    }
+
+    /// `scheme` with this layout's dimensions.
+    fn scheme(self, mut scheme: SchemeSpec) -> SchemeSpec {
+        scheme.dimensions = Some(self.dimensions());
+        scheme
+    }
+}
+
 impl HydrostaticTank {
-    /// Adami's tank at spacing dx (0.02 in the paper) as a one-layer periodic slab.
+    /// Adami's tank at spacing dx (0.02 in the paper) in native 2-D.
     pub fn adami(dx: f64) -> Self {
         Self {
             width: 2.0,
@@ -85,13 +107,13 @@ impl HydrostaticTank {
             dx,
             gravity: 1.0,
             ramp: 1.0,
-            layout: Layout::Slab { layers: 1 },
+            layout: Layout::Plane,
         }
     }
 
-    /// The scheme: defaults with this tank's g and ramp.
+    /// The scheme: defaults with this tank's g, ramp and dimensions.
     pub fn scheme(&self) -> SchemeSpec {
-        let mut s = SchemeSpec::with_dx(self.dx);
+        let mut s = self.layout.scheme(SchemeSpec::with_dx(self.dx));
         s.gravity = self.gravity;
         s.gravity_ramp = Some(self.ramp);
         s
@@ -100,21 +122,15 @@ impl HydrostaticTank {
     /// The set-up. Densities start hydrostatic for the gravity at t = 0: for the full
     /// gravity when there is no ramp (the tank starts at rest), uniform ρ₀ under a ramp
     /// (Adami's protocol, where gravity builds the hydrostatic state).
+    /// The set-up takes the layout's dimensions whatever `scheme` says.
     pub fn setup(&self, scheme: SchemeSpec) -> Setup {
+        let scheme = self.layout.scheme(scheme);
         let c = Constants::new(&scheme, self.depth);
         let g0 = initial_gravity(&scheme);
         let ((y0, y1), faces, conditions) = y_layout(self.layout, self.dx);
         let mut parts = Particles::default();
         let fluid = lattice([0.0, y0, 0.0], [self.width, y1, self.depth], self.dx);
-        add_points(
-            &mut parts,
-            &fluid,
-            Kind::Fluid,
-            &c.eos,
-            g0,
-            self.depth,
-            self.dx,
-        );
+        add_points(&mut parts, &fluid, Kind::Fluid, &c, g0, self.depth);
         let walls = box_walls(
             [0.0, y0, 0.0],
             [self.width, y1, 1.2 * self.depth],
@@ -122,15 +138,7 @@ impl HydrostaticTank {
             2,
             faces,
         );
-        add_points(
-            &mut parts,
-            &walls,
-            Kind::Wall,
-            &c.eos,
-            g0,
-            self.depth,
-            self.dx,
-        );
+        add_points(&mut parts, &walls, Kind::Wall, &c, g0, self.depth);
         Setup {
             scheme,
             particles: parts,
@@ -171,34 +179,27 @@ impl DamBreak {
         t * (2.0 * g / self.column).sqrt()
     }
 
-    /// Defaults, with c₀ raised for the front speed 2√(g·2L) of an ideal dam break and
-    /// α = 0.05 for this violent flow.
+    /// Defaults, with c₀ raised for the front speed 2√(g·2L) of an ideal dam break,
+    /// α = 0.05 for this violent flow, and the layout's dimensions.
     pub fn scheme(&self) -> SchemeSpec {
-        let mut s = SchemeSpec::with_dx(self.dx);
+        let mut s = self.layout.scheme(SchemeSpec::with_dx(self.dx));
         s.max_expected_velocity = Some(2.0 * (s.gravity * 2.0 * self.column).sqrt());
         s.alpha = 0.05;
         s
     }
 
-    /// The set-up.
+    /// The set-up; it takes the layout's dimensions whatever `scheme` says.
     pub fn setup(&self, scheme: SchemeSpec) -> Setup {
+        let scheme = self.layout.scheme(scheme);
         let l = self.column;
         let c = Constants::new(&scheme, 2.0 * l);
         let ((y0, y1), faces, conditions) = y_layout(self.layout, self.dx);
         let mut parts = Particles::default();
         let fluid = lattice([0.0, y0, 0.0], [l, y1, 2.0 * l], self.dx);
         let g0 = initial_gravity(&scheme);
-        add_points(
-            &mut parts,
-            &fluid,
-            Kind::Fluid,
-            &c.eos,
-            g0,
-            2.0 * l,
-            self.dx,
-        );
+        add_points(&mut parts, &fluid, Kind::Fluid, &c, g0, 2.0 * l);
         let (lo, hi) = ([0.0, y0, 0.0], [4.0 * l, y1, 3.0 * l]);
-        add_tank_walls(&mut parts, lo, hi, 2, faces, &c.eos, g0, 2.0 * l, self.dx);
+        add_tank_walls(&mut parts, lo, hi, 2, faces, &c, g0, 2.0 * l);
         Setup {
             scheme,
             particles: parts,

@@ -1,22 +1,37 @@
-//! The quintic Wendland kernel in three dimensions (Wendland 1995; the paper's §2.1,
-//! as in DualSPHysics): W(q) = α_D (1 − q/2)⁴ (2q + 1), q = r/h ∈ [0, 2],
-//! α_D = 21/(16π h³).
+//! The quintic Wendland kernel (Wendland 1995; the paper's §2.1, as in DualSPHysics):
+//! W(q) = α_D (1 − q/2)⁴ (2q + 1), q = r/h ∈ [0, 2], with α_D = 21/(16π h³) in three
+//! dimensions and 7/(4π h²) in two, so that it integrates to one over the space.
+
+use crate::dimensions::Dimensions;
 
 /// Kernel constants for one smoothing length.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wendland {
     /// Smoothing length h.
     pub h: f64,
-    /// Normalisation α_D = 21/(16π h³).
+    /// Normalisation α_D: 21/(16π h³) in 3-D, 7/(4π h²) in 2-D.
     pub alpha: f64,
+    /// The space it is normalised in.
+    pub dimensions: Dimensions,
 }
 
 impl Wendland {
-    /// The kernel for smoothing length h.
+    /// The 3-D kernel for smoothing length h.
     pub fn new(h: f64) -> Self {
+        Self::in_dimensions(h, Dimensions::Three)
+    }
+
+    /// The kernel for smoothing length h, normalised in `dimensions`.
+    pub fn in_dimensions(h: f64, dimensions: Dimensions) -> Self {
+        let pi = std::f64::consts::PI;
+        let alpha = match dimensions {
+            Dimensions::Two => 7.0 / (4.0 * pi * h * h),
+            Dimensions::Three => 21.0 / (16.0 * pi * h * h * h),
+        };
         Self {
             h,
-            alpha: 21.0 / (16.0 * std::f64::consts::PI * h * h * h),
+            alpha,
+            dimensions,
         }
     }
 
@@ -83,6 +98,63 @@ mod tests {
             })
             .sum();
         assert_relative_eq!(s, 1.0, max_relative = 1e-7);
+    }
+
+    #[test]
+    fn normalised_in_two_dimensions() {
+        // ∫ W dA = ∫_0^{2h} 2π r W(r) dr = 1
+        let k = Wendland::in_dimensions(0.7, Dimensions::Two);
+        let n = 20000;
+        let dr = 2.0 * k.h / n as f64;
+        let s: f64 = (0..n)
+            .map(|i| {
+                let r = (i as f64 + 0.5) * dr;
+                2.0 * std::f64::consts::PI * r * k.w(r) * dr
+            })
+            .sum();
+        assert_relative_eq!(s, 1.0, max_relative = 1e-7);
+    }
+
+    /// On a square lattice of spacing dx the 2-D kernel's particle sum Σ_j dx² W_ij is
+    /// one, and the gradient's first moment −Σ_j dx² (x_i − x_j) ⊗ ∇_iW_ij the 2×2
+    /// identity, to the lattice's quadrature error: 1.0 % and 2.6 % at h = 1.3 dx, 0.12 %
+    /// and 0.08 % at h = 2 dx (a property of the kernel on this lattice, as the 3-D
+    /// sum's 0.95 % at 1.3 dx in `tests/pair_terms.rs`). The 3-D normalisation, 3/(4h)
+    /// times the 2-D one, fails both by far.
+    #[test]
+    fn lattice_sums_in_two_dimensions() {
+        for (h_over_dx, tol) in [(1.3, 3e-2), (2.0, 2e-3)] {
+            let dx = 0.1;
+            let k = Wendland::in_dimensions(h_over_dx * dx, Dimensions::Two);
+            let reach = (k.support() / dx).ceil() as i64;
+            let (mut sum, mut m) = (0.0, [[0.0f64; 2]; 2]);
+            for a in -reach..=reach {
+                for b in -reach..=reach {
+                    let r = [a as f64 * dx, b as f64 * dx];
+                    let d = r[0].hypot(r[1]);
+                    sum += dx * dx * k.w(d);
+                    let f = k.gradient_factor(d);
+                    for p in 0..2 {
+                        for q in 0..2 {
+                            m[p][q] -= dx * dx * r[p] * r[q] * f;
+                        }
+                    }
+                }
+            }
+            assert!(
+                (sum - 1.0).abs() < tol,
+                "h = {h_over_dx} dx: Σ dx² W = {sum}"
+            );
+            for p in 0..2 {
+                for q in 0..2 {
+                    let want = if p == q { 1.0 } else { 0.0 };
+                    assert!(
+                        (m[p][q] - want).abs() < tol,
+                        "h = {h_over_dx} dx: moment {m:?}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -16,6 +16,7 @@ pub mod cases;
 pub mod checkpoint;
 pub mod cpu;
 pub mod damping;
+pub mod dimensions;
 pub mod energy;
 pub mod eos;
 pub mod ghosts;
@@ -33,6 +34,7 @@ pub mod vtk;
 
 pub use body::{AtRest, BodyDriver, Kinematics, LinearBody, Prescribed};
 pub use damping::DampingZone;
+pub use dimensions::Dimensions;
 pub use energy::{Dissipation, FluidEnergy};
 pub use ghosts::{Axis, DomainCondition};
 pub use particles::{Kind, Particles};

@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::SphError;
+use crate::dimensions::Dimensions;
 use crate::eos::Tait;
 use crate::kernel::Wendland;
 
@@ -105,6 +106,12 @@ pub struct Settling {
 pub struct SchemeSpec {
     /// Initial particle spacing dx (m).
     pub dx: f64,
+    /// Space dimensions, 2 or 3 ([`Dimensions`]): 2 runs the x–z plane natively, with
+    /// masses and forces per metre of y [3; a case of a 2-D section or tank takes 2
+    /// unless it says otherwise]. Left out of a run's record while unset, so 3-D runs
+    /// from before it existed compare equal.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dimensions: Option<Dimensions>,
     /// h = h_coefficient · dx [1.3].
     #[serde(default = "d_h_coefficient")]
     pub h_coefficient: f64,
@@ -218,6 +225,7 @@ impl SchemeSpec {
     pub fn with_dx(dx: f64) -> Self {
         Self {
             dx,
+            dimensions: None,
             h_coefficient: d_h_coefficient(),
             density: d_density(),
             gravity: d_gravity(),
@@ -381,6 +389,11 @@ impl SchemeSpec {
         Ok(())
     }
 
+    /// The space dimensions of the run (3 where the scheme does not say).
+    pub fn dimensions(&self) -> Dimensions {
+        self.dimensions.unwrap_or_default()
+    }
+
     /// The diffusive limit of the explicit laminar viscous term, dt ≤ 0.125 h²/ν₀, for
     /// smoothing length `h`; none without that term.
     pub fn viscous_time_step_limit(&self, h: f64) -> Option<f64> {
@@ -412,7 +425,7 @@ pub struct Constants {
     pub eos: Tait,
     /// Gravity magnitude (full, after any ramp).
     pub gravity: f64,
-    /// Mass of a particle, ρ₀ dx³.
+    /// Mass of a lattice particle, ρ₀ dx³ (2-D: ρ₀ dx², per metre of y).
     pub particle_mass: f64,
     /// η² = 0.01 h² in the viscosity and diffusion denominators.
     pub eta2: f64,
@@ -426,10 +439,10 @@ impl Constants {
         Self {
             dx: spec.dx,
             h,
-            kernel: Wendland::new(h),
+            kernel: Wendland::in_dimensions(h, spec.dimensions()),
             eos: Tait::new(spec.density, c0, spec.gamma),
             gravity: spec.gravity,
-            particle_mass: spec.density * spec.dx.powi(3),
+            particle_mass: spec.density * spec.dimensions().lattice_volume(spec.dx),
             eta2: 0.01 * h * h,
         }
     }

@@ -11,7 +11,7 @@ use std::io::BufRead;
 use crate::SphError;
 use crate::eos::Tait;
 use crate::particles::{Kind, Particles};
-use crate::scheme::SchemeSpec;
+use crate::scheme::{Constants, SchemeSpec};
 
 /// Which faces of a box get walls: −x, +x, −y, +y, −z, +z.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -155,13 +155,12 @@ pub fn add_boundary_points(
     points: &[[f64; 3]],
     offsets: &[[f64; 3]],
     kind: Kind,
-    eos: &Tait,
+    c: &Constants,
     gravity: f64,
     surface: f64,
-    dx: f64,
 ) {
     let first = parts.len();
-    add_points(parts, points, kind, eos, gravity, surface, dx);
+    add_points(parts, points, kind, c, gravity, surface);
     for (k, o) in offsets.iter().enumerate() {
         parts.ghost[first + k] = *o;
     }
@@ -177,23 +176,13 @@ pub fn add_tank_walls(
     hi: [f64; 3],
     layers: usize,
     faces: Faces,
-    eos: &Tait,
+    c: &Constants,
     gravity: f64,
     surface: f64,
-    dx: f64,
 ) {
-    let walls = box_walls(lo, hi, dx, layers, faces);
+    let walls = box_walls(lo, hi, c.dx, layers, faces);
     let ghosts = wall_ghost_offsets(&walls, lo, hi);
-    add_boundary_points(
-        parts,
-        &walls,
-        &ghosts,
-        Kind::Wall,
-        eos,
-        gravity,
-        surface,
-        dx,
-    );
+    add_boundary_points(parts, &walls, &ghosts, Kind::Wall, c, gravity, surface);
 }
 
 /// Removes points strictly inside the box [lo, hi].
@@ -220,22 +209,21 @@ pub fn hydrostatic_density(eos: &Tait, gravity: f64, surface: f64, z: f64) -> f6
     eos.hydrostatic_density(gravity, surface - z)
 }
 
-/// Appends points of one kind with hydrostatic density and mass ρ₀ dx³.
+/// Appends points of one kind with hydrostatic density and the lattice particle's
+/// mass of the run's constants (ρ₀ dx³, or ρ₀ dx² per metre in 2-D).
 pub fn add_points(
     parts: &mut Particles,
     points: &[[f64; 3]],
     kind: Kind,
-    eos: &Tait,
+    c: &Constants,
     gravity: f64,
     surface: f64,
-    dx: f64,
 ) {
-    let mass = eos.rho0 * dx * dx * dx;
     for p in points {
         parts.push(
             *p,
-            hydrostatic_density(eos, gravity, surface, p[2]),
-            mass,
+            hydrostatic_density(&c.eos, gravity, surface, p[2]),
+            c.particle_mass,
             kind,
         );
     }

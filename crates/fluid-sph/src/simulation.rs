@@ -155,6 +155,12 @@ impl Simulation {
             d.validate(&format!("damping[{i}]"))?;
         }
         setup.body.validate()?;
+        let plane = setup
+            .scheme
+            .dimensions()
+            .is_planar()
+            .then(|| crate::dimensions::plane_of(&setup))
+            .transpose()?;
         let resident_gap = crate::gpu::resident::unsupported(&setup);
         let parts = setup.particles;
         // a body alone (a structure in vacuum) is allowed; walls alone are not
@@ -175,7 +181,7 @@ impl Simulation {
             ));
         }
         let constants = Constants::new(&setup.scheme, setup.water_depth);
-        let domain = setup.domain.unwrap_or_else(|| {
+        let mut domain = setup.domain.unwrap_or_else(|| {
             let b = Bounds::of(&parts.pos).grown(4.0 * constants.h);
             let height = b.hi[2] - b.lo[2];
             Bounds {
@@ -183,6 +189,11 @@ impl Simulation {
                 hi: [b.hi[0], b.hi[1], b.hi[2] + height],
             }
         });
+        if let Some(y) = plane {
+            // the plane has no thickness: neither has the domain (nor the GPU's grid)
+            domain.lo[1] = y;
+            domain.hi[1] = y;
+        }
         let dt_floor = 1e-4 * setup.scheme.cfl * constants.h / constants.eos.c0;
         let gpu = crate::gpu::GpuContext::for_backend(setup.scheme.backend)?
             .map(crate::gpu::pairs::GpuPairs::new)
@@ -502,6 +513,7 @@ impl Simulation {
             cell: (c.kernel.support() / radius as f64) as f32,
             radius: radius as i32,
             support2: (4.0 * c.h * c.h) as f32,
+            planar: c.kernel.dimensions.is_planar(),
         }
     }
 

@@ -1,8 +1,8 @@
 //! A linear standing wave in a periodic channel, the measure of how much the scheme
 //! damps gravity waves — the waves a forced body radiates.
 //!
-//! The channel is one wavelength λ long (periodic in x), half a wavelength deep, one
-//! particle layer thick (periodic in y), with a floor. After the tank has settled at
+//! The channel is one wavelength λ long (periodic in x), half a wavelength deep, with
+//! a floor: native 2-D, or one particle layer thick and periodic in y (a slab). After the tank has settled at
 //! rest, the fluid is given the velocity field of the linear standing wave at its
 //! fastest phase (flat surface), u = −a ω sin kx cosh kz / sinh kd,
 //! w = a ω cos kx sinh kz / sinh kd (z from the floor), and left to oscillate.
@@ -14,6 +14,7 @@
 
 use crate::SphError;
 use crate::body::{AtRest, LinearBody};
+use crate::dimensions::Dimensions;
 use crate::ghosts::{Axis, DomainCondition};
 use crate::particles::{Kind, Particles};
 use crate::scheme::{Constants, SchemeSpec};
@@ -31,6 +32,8 @@ pub struct StandingWave {
     pub amplitude: f64,
     /// Time at rest before the wave is started (s), so the lattice start has settled.
     pub settle: f64,
+    /// Native 2-D, or a 3-D periodic slab one layer thick.
+    pub dimensions: Dimensions,
 }
 
 /// What a standing-wave run measured.
@@ -46,8 +49,8 @@ pub struct WaveDecay {
 }
 
 impl StandingWave {
-    /// A wave of length `wavelength` and amplitude `amplitude`, started after one period
-    /// (at g = 9.81) at rest. The spacing is the one nearest `dx` that fills the wavelength with a whole
+    /// A wave of length `wavelength` and amplitude `amplitude` in native 2-D, started
+    /// after one period (at g = 9.81) at rest. The spacing is the one nearest `dx` that fills the wavelength with a whole
     /// number of particles: a lattice that leaves a gap at the periodic seam (0.27 dx for
     /// λ = 9.817, dx = 0.25) more than doubles the wave's damping.
     pub fn new(dx: f64, wavelength: f64, amplitude: f64) -> Self {
@@ -57,6 +60,7 @@ impl StandingWave {
             wavelength,
             amplitude,
             settle: 0.0,
+            dimensions: Dimensions::Two,
         };
         s.settle = s.period(9.81);
         s
@@ -89,14 +93,16 @@ impl StandingWave {
     }
 
     /// The still channel: fluid on a lattice with hydrostatic density, a two-layer
-    /// floor, periodic in x (one wavelength) and y (one layer).
-    pub fn setup(&self, scheme: SchemeSpec) -> Setup {
+    /// floor, periodic in x (one wavelength) and, as a slab, in y (one layer). The
+    /// scheme takes the channel's dimensions whatever it says.
+    pub fn setup(&self, mut scheme: SchemeSpec) -> Setup {
+        scheme.dimensions = Some(self.dimensions);
         let (dx, lambda, depth) = (self.dx, self.wavelength, self.depth());
         let c = Constants::new(&scheme, depth);
         let g = scheme.gravity;
         let mut parts = Particles::default();
         let fluid = lattice([0.0; 3], [lambda, dx, depth], dx);
-        add_points(&mut parts, &fluid, Kind::Fluid, &c.eos, g, depth, dx);
+        add_points(&mut parts, &fluid, Kind::Fluid, &c, g, depth);
         let floor = box_walls(
             [0.0; 3],
             [lambda, dx, 1.5 * depth],
@@ -104,7 +110,7 @@ impl StandingWave {
             2,
             Faces([false, false, false, false, true, false]),
         );
-        add_points(&mut parts, &floor, Kind::Wall, &c.eos, g, depth, dx);
+        add_points(&mut parts, &floor, Kind::Wall, &c, g, depth);
         let periodic = |axis, max| DomainCondition::Periodic {
             axis,
             min: 0.0,
@@ -114,7 +120,11 @@ impl StandingWave {
             scheme,
             particles: parts,
             water_depth: depth,
-            conditions: vec![periodic(Axis::X, lambda), periodic(Axis::Y, dx)],
+            conditions: if self.dimensions.is_planar() {
+                vec![periodic(Axis::X, lambda)]
+            } else {
+                vec![periodic(Axis::X, lambda), periodic(Axis::Y, dx)]
+            },
             damping: vec![],
             body: LinearBody::default(),
             domain: None,

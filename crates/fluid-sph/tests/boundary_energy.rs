@@ -22,12 +22,13 @@ fn with_dbc_the_walls_compression_power_is_their_elastic_energy_rate() {
     // Adami's tank, coarse, at full gravity from the start, its water sent sideways
     // against a wall so that fluid and walls exchange energy
     let tank = HydrostaticTank::adami(0.05);
-    assert_eq!(tank.layout, Layout::Slab { layers: 1 });
+    assert_eq!(tank.layout, Layout::Plane);
     let setup = common::adami_tank_sent_along_x(tank.dx, 0.1, |scheme| {
         // the floor at ρ₀ would change wall densities outside the continuity equation
         scheme.boundary_density_floor = false;
     });
     let mut sim = Simulation::new(setup).unwrap();
+    let kinetic0 = sim.particles().fluid_kinetic_energy();
     let mut drv = AtRest(0);
     let (e0, w0) = (sim.fluid_energy().total(), wall_elastic_energy(&sim));
     let first = sim.dissipation().unwrap();
@@ -44,7 +45,6 @@ fn with_dbc_the_walls_compression_power_is_their_elastic_energy_rate() {
     }
     let change = sim.fluid_energy().total() - e0;
     let walls = wall_elastic_energy(&sim) - w0;
-    let kinetic0 = 0.5 * 0.1 * 0.1 * 1000.0 * 2.0 * 0.9 * tank.dx;
     eprintln!(
         "fluid energy change {change:.4e} J, dissipated {lost:.4e} J, into the walls' \
          compression {stored:.4e} J, the walls' elastic energy change {walls:.4e} J \

@@ -22,7 +22,7 @@ fn largest_rate(diffusion: DensityDiffusion, sx: f64, sz: f64) -> f64 {
     let c = fluid_sph::Constants::new(&scheme, 1.0);
     let mut parts = Particles::default();
     let pts = lattice([0.0; 3], [1.0, dx, 0.8], dx);
-    add_points(&mut parts, &pts, Kind::Fluid, &c.eos, 0.0, 0.0, dx);
+    add_points(&mut parts, &pts, Kind::Fluid, &c, 0.0, 0.0);
     for i in 0..parts.len() {
         let p = parts.pos[i];
         parts.rho[i] = c.eos.rho0 * (1.0 + sx * p[0] + sz * p[2]);
@@ -86,9 +86,9 @@ fn largest_rate_at_the_wall(with_boundary: bool, sz: f64) -> f64 {
     let c = fluid_sph::Constants::new(&scheme, 1.0);
     let mut parts = Particles::default();
     let fluid = lattice([0.0; 3], [1.0, dx, 1.0], dx);
-    add_points(&mut parts, &fluid, Kind::Fluid, &c.eos, 0.0, 0.0, dx);
+    add_points(&mut parts, &fluid, Kind::Fluid, &c, 0.0, 0.0);
     let wall = lattice([0.0, 0.0, -4.0 * dx], [1.0, dx, 0.0], dx);
-    add_points(&mut parts, &wall, Kind::Wall, &c.eos, 0.0, 0.0, dx);
+    add_points(&mut parts, &wall, Kind::Wall, &c, 0.0, 0.0);
     for i in 0..parts.len() {
         parts.rho[i] = c.eos.rho0 * (1.0 + sz * parts.pos[i][2]);
     }

@@ -68,7 +68,7 @@ fn rand(state: &mut u64) -> f64 {
 fn jittered_fluid(c: &fluid_sph::Constants, hi: [f64; 3], dx: f64, seed: &mut u64) -> Particles {
     let mut parts = Particles::default();
     let pts = lattice([0.0; 3], hi, dx);
-    add_points(&mut parts, &pts, Kind::Fluid, &c.eos, 0.0, 0.0, dx);
+    add_points(&mut parts, &pts, Kind::Fluid, c, 0.0, 0.0);
     for p in parts.pos.iter_mut() {
         for x in p.iter_mut() {
             *x += 0.2 * dx * (rand(seed) - 0.5);
@@ -178,7 +178,7 @@ fn block_on_sliding_plate(alpha: f64, boundary_viscosity: f64) -> Simulation {
     let mut parts = jittered_fluid(&c, [0.5, 0.5, 0.3], dx, &mut 777u64);
     let plate = lattice([0.0, 0.0, -2.0 * dx], [0.5, 0.5, 0.0], dx);
     let first_body = parts.len();
-    add_points(&mut parts, &plate, Kind::Body, &c.eos, 0.0, 0.0, dx);
+    add_points(&mut parts, &plate, Kind::Body, &c, 0.0, 0.0);
     for i in first_body..parts.len() {
         parts.vel[i] = [0.3, 0.0, -0.05];
         parts.body[i] = (i - first_body) as u32;

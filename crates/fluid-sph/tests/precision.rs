@@ -21,7 +21,7 @@ fn block(offset: [f64; 3], anchor: bool) -> Simulation {
         .into_iter()
         .map(|p| [p[0] + offset[0], p[1] + offset[1], p[2] + offset[2]])
         .collect();
-    add_points(&mut parts, &pts, Kind::Fluid, &c.eos, 0.0, 0.0, dx);
+    add_points(&mut parts, &pts, Kind::Fluid, &c, 0.0, 0.0);
     for i in 0..parts.len() {
         let p = parts.pos[i];
         let (x, y, z) = (p[0] - offset[0], p[1] - offset[1], p[2] - offset[2]);

@@ -7,8 +7,8 @@
 use fluid_sph::cases::{DamBreak, HydrostaticTank, KOSHIZUKA_OKA, Layout, interpolate};
 use fluid_sph::{AtRest, Kind, Particles, SchemeSpec, Simulation};
 
-/// Adami et al. (2012) tank, dx = 0.05 (the paper uses 0.02), one-layer periodic slab,
-/// gravity ramped in over t = 1, run for 20 s of simulated time.
+/// Adami et al. (2012) tank, dx = 0.05 (the paper uses 0.02), in native 2-D, gravity
+/// ramped in over t = 1, run for 20 s of simulated time.
 #[test]
 fn still_water_stays_hydrostatic_for_20_seconds() {
     still_water(None, 20.0);
@@ -21,11 +21,12 @@ fn still_water_stays_hydrostatic_with_particle_shifting() {
     still_water(Some(2.0), 16.0);
 }
 
-/// Runs the Adami tank for `duration` s and holds it to the bounds of the issue:
-/// mid-depth pressure within 5 % of ρ g d after 10 s, surface within 0.5 dx after 2 s,
+/// Runs the Adami tank for `duration` s and holds it to the bounds of the issues:
+/// mid-depth pressure within 2 % of ρ g d after 10 s, surface within 0.5 dx after 2 s,
 /// kinetic energy below 1e-3 M g H (1e-4 after 15 s).
 fn still_water(shifting: Option<f64>, duration: f64) {
     let tank = HydrostaticTank::adami(0.05);
+    assert_eq!(tank.layout, Layout::Plane);
     let mut scheme = tank.scheme();
     scheme.shifting = shifting;
     let mut sim = Simulation::new(tank.setup(scheme)).unwrap();
@@ -70,7 +71,7 @@ fn still_water(shifting: Option<f64>, duration: f64) {
         "still water (shifting {shifting:?}): worst |p/ρgd − 1| for t > 10 s {worst_p:.4}, worst |η − H| {worst_eta:.4} m ({:.3} dx), KE/(MgH) ≤ {worst_ke:.2e}, {ke_late:.2e} after 15 s",
         worst_eta / tank.dx
     );
-    assert!(worst_p < 0.05, "mid-depth pressure off by {worst_p:.3}");
+    assert!(worst_p < 0.02, "mid-depth pressure off by {worst_p:.3}");
     assert!(worst_eta < 0.5 * tank.dx, "surface drifted {worst_eta} m");
     assert!(worst_ke < 1e-3, "kinetic energy {worst_ke:e} of M g H");
     assert!(
@@ -104,18 +105,18 @@ fn run_dam_break_with(
     (sim, fronts)
 }
 
-/// Koshizuka & Oka (1996) geometry as a one-layer slab at L/20.
+/// Koshizuka & Oka (1996) geometry in native 2-D at L/20.
 ///
 /// The issue asks for the front within 10 % of their data at T = 1.5, 2.0 and 2.5. The
-/// inviscid WCSPH front leads it (measured at L/20: +5.6 %, +9.5 %, +13.1 %; at L/40:
-/// +7.7 %, +12.5 %, +16.7 %), as the reference notes say SPH does: the experiment lags
+/// inviscid WCSPH front leads it (measured on the one-layer slab at L/20: +5.6 %,
+/// +9.5 %, +13.1 %; at L/40: +7.7 %, +12.5 %, +16.7 %), as the reference notes say SPH does: the experiment lags
 /// through the gate's removal and wall friction. So this test holds the front to 20 %
 /// of K&O, the acceleration phase (T = 0.5) to 3 %, and the front's speed once it is
 /// established (T = 2.0 to 2.5) to 10 % of Martin & Moyce's (1952) data, which grows
 /// at 1.28 L per unit T there.
 #[test]
 fn dam_break_front_follows_the_experiments() {
-    let db = DamBreak::koshizuka_oka(20, Layout::Slab { layers: 1 });
+    let db = DamBreak::koshizuka_oka(20, Layout::Plane);
     let times = [0.5, 1.5, 2.0, 2.5];
     let (_, z) = run_dam_break(&db, 2.5, &times);
     for (t, z) in times.iter().zip(&z) {
@@ -135,7 +136,7 @@ fn dam_break_front_follows_the_experiments() {
     assert!((speed - mm_speed).abs() < 0.1 * mm_speed);
 }
 
-/// The front measure holds for any smoothing length. DBC floats the surge tongue on a
+/// The front measure holds for any smoothing length (here on the one-layer slab). DBC floats the surge tongue on a
 /// gap that grows with h; at h = 2.25 dx (what the reference code's coefh = 1.3 gives,
 /// h = coefh·√3·dx) the whole tongue runs more than 2 dx above the floor, so the
 /// earlier measure, the foremost fluid within 2 dx of the floor, stayed at the

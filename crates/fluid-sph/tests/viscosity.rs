@@ -22,7 +22,7 @@ fn shear_wave(dx: f64, nu: f64) -> Simulation {
     let c = fluid_sph::Constants::new(&scheme, SIDE);
     let mut parts = Particles::default();
     let pts = lattice([0.0; 3], [SIDE, 4.0 * dx, SIDE], dx);
-    add_points(&mut parts, &pts, Kind::Fluid, &c.eos, 0.0, 0.0, dx);
+    add_points(&mut parts, &pts, Kind::Fluid, &c, 0.0, 0.0);
     let k = 2.0 * std::f64::consts::PI / SIDE;
     for i in 0..parts.len() {
         parts.vel[i][0] = U0 * (k * parts.pos[i][2]).sin();

@@ -97,11 +97,18 @@ pub fn renormalised_gradients(
             }
         }
         // the matrix is symmetric here, so a⁻ᵀ = a⁻¹
-        let m = [
+        let mut m = [
             [-a[0] as f64, -a[1] as f64, -a[2] as f64],
             [-a[1] as f64, -a[3] as f64, -a[4] as f64],
             [-a[2] as f64, -a[4] as f64, -a[5] as f64],
         ];
+        if k.planar {
+            // in the x–z plane the y row and column vanish: a unit y diagonal inverts
+            // the in-plane block alone (b's y component is zero, and so the gradient's)
+            m[1] = [0.0, 1.0, 0.0];
+            m[0][1] = 0.0;
+            m[2][1] = 0.0;
+        }
         if let Some(l) = inverse3(&m, MIN_DETERMINANT) {
             for c in 0..3 {
                 g[c] =

@@ -51,6 +51,18 @@ fn solve4(mut a: [[f64; 4]; 4], mut b: [f64; 4], tol: f64) -> Option<[f64; 4]> {
     Some(x)
 }
 
+/// The 2-D form of the ghost node's system: in the x–z plane every d_j has no y
+/// component, so the y row and column of the 4×4 matrix vanish and it is singular.
+/// A unit y diagonal decouples ∂ρ/∂y, which comes out as zero (its right-hand side is
+/// zero too), and leaves the 3×3 system of ρ_g and the in-plane gradient.
+pub(crate) fn planar_system(a: &mut [[f64; 4]; 4]) {
+    for k in 0..4 {
+        a[2][k] = 0.0;
+        a[k][2] = 0.0;
+    }
+    a[2][2] = 1.0;
+}
+
 /// Lanes of the ghost-node sums: one AVX-512 register of f64.
 const LANES: usize = 8;
 
@@ -254,9 +266,12 @@ fn ghost_density(inp: &GhostInputs<'_>, i: usize) -> f64 {
             ghost_row(view, view.row(cell, dy, dz, false), &node, &mut acc);
         }
     }
-    let (a, b) = acc.system();
+    let (mut a, b) = acc.system();
     if a[0][0] < 0.05 {
         return inp.rho0;
+    }
+    if inp.kernel.dimensions.is_planar() {
+        planar_system(&mut a);
     }
     match solve4(a, b, 1e-3) {
         // ∇ρ is per unit d/h: (x_k − g)·∇ρ = −(off/h)·∇ρ
@@ -393,5 +408,50 @@ mod tests {
         assert!(worst < 2e-3, "largest error {worst} kg/m³");
         // the fluid's own entries are left unset
         assert!(rho[0].is_nan());
+    }
+
+    /// The same in 2-D: a block in the x–z plane over a four-layer floor and beside a
+    /// four-layer wall at x = 0 (the corner's particles mirrored through the corner),
+    /// a linear density field in x and z. The reduced 3×3 system reproduces it at every
+    /// wall particle; the 4×4 system, singular in the plane, would fall back on the
+    /// Shepard value and miss the field's gradient (errors of several kg/m³).
+    #[test]
+    fn ghost_densities_reproduce_a_linear_density_field_in_two_dimensions() {
+        let dx = 0.1;
+        let kernel = Wendland::in_dimensions(2.0 * dx, crate::dimensions::Dimensions::Two);
+        let field = |p: [f64; 3]| 1000.0 * (1.0 + 0.002 * p[0] - 0.005 * p[2]);
+        let mut parts = Particles::default();
+        let lattice = |i: i64| 0.5 * dx + i as f64 * dx;
+        let mass = 1000.0 * dx * dx;
+        for k in 0..12 {
+            for i in 0..12 {
+                let p = [lattice(i), 0.0, lattice(k)];
+                parts.push(p, field(p), mass, Kind::Fluid);
+            }
+        }
+        let mut walls = Vec::new();
+        for k in -4..12 {
+            for i in -4..12 {
+                if i >= 0 && k >= 0 {
+                    continue;
+                }
+                let p = [lattice(i), 0.0, lattice(k)];
+                let w = parts.push(p, 1000.0, mass, Kind::Wall);
+                let gx = if p[0] < 0.0 { -2.0 * p[0] } else { 0.0 };
+                let gz = if p[2] < 0.0 { -2.0 * p[2] } else { 0.0 };
+                parts.ghost[w] = [gx, 0.0, gz];
+                walls.push(w);
+            }
+        }
+        let eos = crate::eos::Tait::new(1000.0, 20.0, 7.0);
+        let mut view = View::default();
+        view.build(&parts, &[], &eos, kernel.support(), 1).unwrap();
+        let mut rho = Vec::new();
+        ghost_densities(&view, &parts, &kernel, 1000.0, &mut rho);
+        let worst = walls
+            .iter()
+            .map(|&w| (rho[w] - field(parts.pos[w])).abs())
+            .fold(0.0f64, f64::max);
+        assert!(worst < 2e-3, "largest error {worst} kg/m³");
     }
 }

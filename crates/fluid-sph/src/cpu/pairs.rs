@@ -60,6 +60,9 @@ pub struct PairConstants {
     pub radius: i32,
     /// (2h)², the squared support radius.
     pub support2: f32,
+    /// A native 2-D run (x–z plane): the renormalisation of Antuono's density
+    /// gradients inverts the in-plane 2×2 block.
+    pub planar: bool,
 }
 
 impl PairConstants {

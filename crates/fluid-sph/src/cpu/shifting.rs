@@ -19,7 +19,8 @@
 //! - the rest are shifted in full.
 //!
 //! The threshold depends on h/dx: on a lattice the surface layer has ∇·r = 2.03 and
-//! the next 2.88 at h = 1.3 dx, 1.87 and 2.57 at h = 2 dx.
+//! the next 2.88 at h = 1.3 dx, 1.87 and 2.57 at h = 2 dx (in 2-D, where the bulk has
+//! 2, less: [`lattice_divergence`] works it out for the kernel's dimensions).
 //! [`Shifting::for_lattice`] puts it half-way between the two for the h and dx in use.
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -58,13 +59,20 @@ impl Shifting {
 }
 
 /// ∇·r of a particle in layer `layer` (0: the surface layer) under the flat free
-/// surface of a half-space cubic lattice of spacing `dx`, at rest density (V = dx³).
+/// surface of a half-space cubic lattice of spacing `dx`, at rest density (V = dx³);
+/// for a 2-D kernel, of a square lattice in the x–z plane (V = dx², 2 deep inside).
 pub fn lattice_divergence(kernel: &Wendland, dx: f64, layer: usize) -> f64 {
     let reach = (kernel.support() / dx).ceil() as i64;
     let support2 = kernel.support() * kernel.support();
+    let volume = kernel.dimensions.lattice_volume(dx);
+    let reach_y = if kernel.dimensions.is_planar() {
+        0
+    } else {
+        reach
+    };
     let mut div = 0.0;
     for a in -reach..=reach {
-        for b in -reach..=reach {
+        for b in -reach_y..=reach_y {
             // neighbours from the surface layer (c = −layer above) down to the reach
             for c in -(layer as i64)..=reach {
                 let r = [a as f64 * dx, b as f64 * dx, c as f64 * dx];
@@ -72,7 +80,7 @@ pub fn lattice_divergence(kernel: &Wendland, dx: f64, layer: usize) -> f64 {
                 if r2 == 0.0 || r2 >= support2 {
                     continue;
                 }
-                div -= r2 * kernel.gradient_factor(r2.sqrt()) * dx * dx * dx;
+                div -= r2 * kernel.gradient_factor(r2.sqrt()) * volume;
             }
         }
     }
@@ -525,6 +533,22 @@ mod tests {
             // and the spacing scales out
             let scaled = Shifting::for_lattice(2.0, &Wendland::new(0.1 * h), 0.1).surface_threshold;
             assert!((scaled - t).abs() < 1e-9, "h {h}: {scaled} against {t}");
+        }
+    }
+
+    /// The same on a 2-D kernel and square lattice, whose bulk has ∇·r = 2: a 3-D
+    /// threshold (between 1.9 and 2.9) would call every 2-D particle free surface.
+    #[test]
+    fn the_surface_threshold_of_a_two_dimensional_lattice() {
+        for h in [1.3, 2.0] {
+            let kernel = Wendland::in_dimensions(h, crate::dimensions::Dimensions::Two);
+            let t = Shifting::for_lattice(2.0, &kernel, 1.0).surface_threshold;
+            let [top, next, inside] = [0, 1, 8].map(|l| lattice_divergence(&kernel, 1.0, l));
+            assert!(
+                top < t && t < next && next < inside,
+                "h {h}: {top} < {t} < {next} < {inside}"
+            );
+            assert!((inside - 2.0).abs() < 0.05 * 2.0, "h {h}: inside {inside}");
         }
     }
 }

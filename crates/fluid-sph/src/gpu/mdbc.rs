@@ -35,7 +35,7 @@ struct MdbcParams {
     inv_h: f32,
     alpha: f32,
     rho0: f32,
-    pad: u32,
+    planar: u32,
 }
 
 /// The ghost-density pass and its ghost-node offsets (by GPU identity).
@@ -87,7 +87,7 @@ impl MdbcStage {
             inv_h: (1.0 / kernel.h) as f32,
             alpha: kernel.alpha as f32,
             rho0: rho0 as f32,
-            pad: 0,
+            planar: kernel.dimensions.is_planar() as u32,
         };
         let uniform = uniform_buffer(d, &ctx.queue, "mdbc params", &params);
         let ghost = storage_buffer(d, "ghost nodes", n as u64 * 16);
@@ -145,7 +145,7 @@ mod tests {
         let fields = crate::block_fields![MdbcParams;
             n: Uint, row_width: Uint, nx: Uint, ny: Uint, nz: Uint, radius: Sint,
             radius_y: Sint, periodic_y: Uint, mirror: Uint, floor: Uint, cell: Float,
-            cell_y: Float, inv_h: Float, alpha: Float, rho0: Float, pad: Uint,
+            cell_y: Float, inv_h: Float, alpha: Float, rho0: Float, planar: Uint,
         ];
         super::super::check_block(SHADER, "MdbcParams", size_of::<MdbcParams>(), &fields);
     }

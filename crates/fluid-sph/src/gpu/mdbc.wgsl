@@ -29,7 +29,8 @@ struct MdbcParams {
     // the kernel's normalisation α of W = α (1 − q/2)⁴ (2q + 1)
     alpha: f32,
     rho0: f32,
-    pad: u32,
+    // 1: a native 2-D run, whose system is singular in y (cpu/mdbc.rs, planar_system)
+    planar: u32,
 }
 
 @group(0) @binding(0) var<uniform> M: MdbcParams;
@@ -213,12 +214,19 @@ fn ghost_densities(@builtin(global_invocation_id) gid: vec3<u32>) {
     var e = 0.0;
     if s.vw >= 0.05 {
         // the columns of mat4x4 are given here as the system's rows (solve4 reads them so)
-        let a = mat4x4<f32>(
+        var a = mat4x4<f32>(
             vec4<f32>(s.vw, s.vwd),
             vec4<f32>(s.vfd.x, s.vfdd0.x, s.vfdd0.y, s.vfdd0.z),
             vec4<f32>(s.vfd.y, s.vfdd0.y, s.vfdd1.x, s.vfdd1.y),
             vec4<f32>(s.vfd.z, s.vfdd0.z, s.vfdd1.y, s.vfdd1.z),
         );
+        if M.planar == 1u {
+            // the y row and column vanish in the plane: a unit diagonal decouples ∂ρ/∂y
+            a[0].z = 0.0;
+            a[1].z = 0.0;
+            a[3].z = 0.0;
+            a[2] = vec4<f32>(0.0, 0.0, 1.0, 0.0);
+        }
         let x = solve4(a, vec4<f32>(s.rw, s.rfd));
         if ok {
             // ∇ρ per unit d/h: (x_k − g)·∇ρ = −(offset/h)·∇ρ

@@ -3,7 +3,7 @@
 use fluid_sph::cases::HydrostaticTank;
 use fluid_sph::{Kind, SchemeSpec, Setup};
 
-/// Adami's tank (`HydrostaticTank::adami`, a one-layer slab) at spacing `dx`, at full
+/// Adami's tank (`HydrostaticTank::adami`, native 2-D) at spacing `dx`, at full
 /// gravity from the start (no ramp), every fluid particle sent along x at `speed`, so
 /// that the water moves and meets the walls; `edit` adjusts the scheme first.
 pub fn adami_tank_sent_along_x(dx: f64, speed: f64, edit: impl FnOnce(&mut SchemeSpec)) -> Setup {
