@@ -18,6 +18,13 @@ pub const BARGE_2VB_DECAY_CASE: &str = include_str!("../cases/barge-2vb-decay.to
 /// Potential-flow heave coefficients of the B/T = 2 rectangle (dimensional, per metre).
 pub const HEAVE_RECTANGLE_REFERENCE: &str =
     include_str!("../cases/reference/heave-rectangle-bt2.csv");
+/// The sharp rectangle of `hydroelastic validate convergence`.
+pub const CONVERGENCE_SHARP_CASE: &str = include_str!("../cases/heave-rectangle-shifting.toml");
+/// The rounded section (bilge radius T/2) of `hydroelastic validate convergence`.
+pub const CONVERGENCE_ROUNDED_CASE: &str = include_str!("../cases/heave-rectangle-bilge.toml");
+/// Potential-flow heave coefficients of the rounded section.
+pub const ROUNDED_SECTION_REFERENCE: &str =
+    include_str!("../cases/reference/heave-rectangle-bilge-r0.5.csv");
 
 /// Parses a built-in case named `file_name`.
 pub fn parse(text: &str, file_name: &str) -> Result<Case> {
@@ -29,11 +36,16 @@ pub fn parse(text: &str, file_name: &str) -> Result<Case> {
 /// Writes the embedded reference table into `out` and points the case's `[reference]`
 /// at it, so a built-in case's plots overlay potential flow wherever the binary runs.
 pub fn attach_reference(case: &mut Case, out: &Path) -> Result<()> {
+    attach_table(case, out, HEAVE_RECTANGLE_REFERENCE)
+}
+
+/// Writes the embedded reference `table` into `out` as `reference.csv` and points the
+/// case's `[reference]` at it.
+pub fn attach_table(case: &mut Case, out: &Path, table: &str) -> Result<()> {
     if let Some(r) = case.reference.as_mut() {
         std::fs::create_dir_all(out)?;
         let p = out.join("reference.csv");
-        std::fs::write(&p, HEAVE_RECTANGLE_REFERENCE)
-            .with_context(|| format!("writing {}", p.display()))?;
+        std::fs::write(&p, table).with_context(|| format!("writing {}", p.display()))?;
         r.csv = Some(std::path::absolute(&p)?);
         r.wamit = None;
     }

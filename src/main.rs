@@ -277,6 +277,35 @@ enum Validation {
         #[arg(long)]
         quiet: bool,
     },
+    /// Resolution study of 2-D sections' heave coefficients: the sharp rectangle B/T = 2
+    /// and the section with bilges rounded to T/2 (or the cases given) at dx = T/n,
+    /// small amplitude, in deep water; a', b' and the wave damping per dx, their
+    /// observed order of convergence, Richardson limit, and a log-log plot of the error
+    /// against potential flow.
+    Convergence {
+        /// Particles across the draft, one run per value (dx = T/n).
+        #[arg(long, value_delimiter = ',', default_values_t = [4, 8, 12, 16])]
+        resolution: Vec<usize>,
+        /// Non-dimensional frequencies ω' = ω √(B/2g).
+        #[arg(long, value_delimiter = ',', default_values_t = [0.6, 0.8, 1.0])]
+        omega: Vec<f64>,
+        /// Motion amplitude q_a (m) [0.025: KC = 2π q_a/B = 0.08 for B = 2 m].
+        #[arg(long, default_value_t = 0.025)]
+        amplitude: f64,
+        /// Section cases to study instead of the two built-in ones (each a 2-D section
+        /// case with a [reference] table).
+        #[arg(long)]
+        case: Vec<PathBuf>,
+        /// Output folder (finished jobs there are read back, interrupted ones resume).
+        #[arg(long, default_value = "out/convergence")]
+        out: PathBuf,
+        /// Worker threads [all cores].
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress display.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Free heave decay of a floating box section (cases/heave-decay.toml) against a
     /// forced heave run at the frequency it oscillates at: period against
     /// 2π√((m + A33)/C33) and logarithmic decrement against B33.
@@ -320,6 +349,20 @@ enum Validation {
 
 #[derive(Subcommand)]
 enum BenchCase {
+    /// A 2-D section run in native 2-D against the quasi-2-D periodic slab: the
+    /// default case at dx = T/4 and T/8, wall seconds per simulated second and their
+    /// ratio (CPU).
+    Section {
+        /// Particles across the draft, one run each [4, 8].
+        #[arg(long, value_delimiter = ',', default_values_t = [4, 8])]
+        resolution: Vec<usize>,
+        /// Simulated seconds per run.
+        #[arg(long, default_value_t = 1.0)]
+        duration: f64,
+        /// Worker threads [all cores].
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// The reference code's 171,496-particle dam break of shared/bench/.
     DamBreak {
         /// The particle file.
@@ -366,8 +409,14 @@ impl Command {
             | Command::Run { run, .. }
             | Command::Couple { run, .. } => run.threads,
             Command::Sweep { threads, .. } => *threads,
+            Command::Validate {
+                case: Validation::Convergence { threads, .. },
+            } => *threads,
             Command::Bench {
-                case: BenchCase::DamBreak { threads, .. } | BenchCase::Large { threads, .. },
+                case:
+                    BenchCase::DamBreak { threads, .. }
+                    | BenchCase::Large { threads, .. }
+                    | BenchCase::Section { threads, .. },
             } => *threads,
             _ => None,
         }
@@ -562,6 +611,41 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             } => {
                 commands::validate::heave_rectangle(dx, slab, &omega, &out, quiet)?;
             }
+            Validation::Convergence {
+                resolution,
+                omega,
+                amplitude,
+                case,
+                out,
+                threads: _,
+                quiet,
+            } => {
+                let cases = if case.is_empty() {
+                    commands::convergence::builtin_cases()?
+                } else {
+                    case.iter()
+                        .map(|p| {
+                            Ok(commands::convergence::StudyCase {
+                                label: p
+                                    .file_stem()
+                                    .map_or("case".into(), |s| s.to_string_lossy().into_owned()),
+                                case: Case::load(p)?,
+                                embedded_reference: None,
+                            })
+                        })
+                        .collect::<anyhow::Result<Vec<_>>>()?
+                };
+                commands::convergence::run(
+                    cases,
+                    &commands::convergence::Study {
+                        resolutions: resolution,
+                        omega_primes: omega,
+                        amplitude,
+                        out,
+                        quiet,
+                    },
+                )?;
+            }
             Validation::HeaveDecay {
                 dx,
                 duration,
@@ -606,6 +690,14 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let b = commands::bench::backends(&backend)?;
             commands::bench::large(particles, steps.max(2), &b, &shifting)?;
         }
+        Command::Bench {
+            case:
+                BenchCase::Section {
+                    resolution,
+                    duration,
+                    threads: _,
+                },
+        } => commands::bench_section::section(&resolution, duration)?,
     }
     Ok(())
 }

@@ -166,6 +166,51 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
         one.contains("finished before") && one.contains("against the reference's 1.650e3"),
         "{one}"
     );
+    // the same case as a quasi-2-D periodic slab (same scheme, same dx): its added
+    // mass and force damping within the two runs' window spreads of the native 2-D
+    // run's
+    let text = std::fs::read_to_string(root.join("cases/default.toml")).unwrap();
+    let slab_text = common::with_shipped_reference(&text.replace(
+        "boundary = \"mdbc\"\n",
+        "boundary = \"mdbc\"\ndimensions = 3\n",
+    ));
+    assert!(slab_text.contains("dimensions = 3"), "{slab_text}");
+    let slab_dir = common::temp_dir("rad", "default-slab");
+    let slab_case = slab_dir.join("default-slab.toml");
+    std::fs::write(&slab_case, slab_text).unwrap();
+    let slab_said = ok(&common::bin()
+        .args(["run", "--quiet", "--mode", "heave", "--omega", "2.5057"])
+        .arg(&slab_case)
+        .arg("--out")
+        .arg(&*slab_dir)
+        .output()
+        .unwrap());
+    let slab: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(slab_dir.join("heave-w2.5057/result.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        slab["scheme"]["dimensions"].as_u64(),
+        Some(3),
+        "{slab_said}"
+    );
+    assert_eq!(report["scheme"]["dimensions"].as_u64(), Some(2));
+    let coefficient =
+        |r: &serde_json::Value, key: &str| r["result"]["coefficients"][0][key].as_f64().unwrap();
+    for (value, spread) in [
+        ("added_mass", "added_mass_spread"),
+        ("damping", "damping_spread"),
+    ] {
+        let (plane, flat_spread) = (coefficient(&report, value), coefficient(&report, spread));
+        let (slabbed, slab_spread) = (coefficient(&slab, value), coefficient(&slab, spread));
+        println!(
+            "{value}: native 2-D {plane:.1} ± {flat_spread:.1}, slab {slabbed:.1} ± {slab_spread:.1}"
+        );
+        assert!(
+            (plane - slabbed).abs() < flat_spread + slab_spread,
+            "{value}: native 2-D {plane} ± {flat_spread}, slab {slabbed} ± {slab_spread}"
+        );
+    }
 }
 
 /// `radiation.rest_run`: the sweep first runs the tank with the body at rest, once,

@@ -1,6 +1,8 @@
 //! One module per subcommand of the `hydroelastic` binary.
 
 pub mod bench;
+pub mod bench_section;
+pub mod convergence;
 pub mod coupled;
 pub mod modes;
 pub mod phase_average;

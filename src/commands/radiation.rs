@@ -34,8 +34,9 @@ pub struct WaveReading {
     /// Radiated wave amplitude over motion amplitude, ζ/η; `None` where the gauge found
     /// no free surface over the steady window (a probe beyond the tank's water).
     pub amplitude_ratio: Option<f64>,
-    /// For a 2-D section in deep water, the damping the radiated energy implies,
-    /// b = ρ g² (ζ/η)² / ω³ per metre (waves to both sides).
+    /// For a 2-D section, the damping the radiated energy implies, b = 2 ρ g c_g
+    /// (ζ/η)² / ω² per metre with the tank's finite-depth group velocity (waves to both
+    /// sides; ρ g² (ζ/η)²/ω³ in deep water).
     pub damping_from_waves: Option<f64>,
 }
 
@@ -882,9 +883,15 @@ fn wave_readings(
                 wavelengths: d,
                 amplitude_ratio: ratio,
                 damping_from_waves: ratio.and_then(|r| {
-                    rc.spec
-                        .section_layers
-                        .map(|_| rc.density * g * g * r * r / omega.powi(3))
+                    rc.spec.section_layers.map(|_| {
+                        coupling::dispersion::section_wave_damping(
+                            r,
+                            omega,
+                            run.layout.depth,
+                            g,
+                            rc.density,
+                        )
+                    })
                 }),
             }
         })
@@ -1480,6 +1487,12 @@ fn load_reference(
     }
 }
 
+/// The rows of the case's `[reference]` table, read and checked against the case as a
+/// sweep reads them (empty without one).
+pub(crate) fn reference_rows(case: &Case, rc: &RadiationCase) -> Result<Vec<Coefficient>> {
+    load_reference(case, rc, &wamit_modes_of(rc))
+}
+
 /// Every job's frequency and water depth, for the reference's depth check.
 fn job_depths(rc: &RadiationCase) -> Vec<crate::case::JobDepth> {
     rc.jobs()
@@ -1681,8 +1694,29 @@ fn job_consistency(
             ));
         }
     }
+    if rc.spec.section_layers.is_some() {
+        for (i, &d) in rc.spec.wave_probes.iter().enumerate() {
+            let left = coupling::dispersion::near_field_fraction(
+                d * l.wavelength,
+                job.omega,
+                l.depth,
+                rc.scheme.gravity,
+            );
+            if left > NEAR_FIELD_WARNING {
+                warnings.push(format!(
+                    "{}: wave probe radiation.wave_probes[{i}] = {d} λ stands in the near field: the local flow there is still about {:.0} % of its size at the hull (1/(kx)² in deep water, exp(−k₁x) in this depth), and adds to the radiated wave it reads; a probe beyond about one wavelength reads the wave alone",
+                    job.folder(),
+                    100.0 * left
+                ));
+            }
+        }
+    }
     (problems, warnings)
 }
+
+/// The share of the local flow left at a wave probe above which `check` says the probe
+/// stands in the near field ([`coupling::dispersion::near_field_fraction`]).
+const NEAR_FIELD_WARNING: f64 = 0.05;
 
 /// Refuses a case `check` would call inconsistent, before `sweep` or `run` simulates
 /// anything: the jobs' problems (all of them, or the one job `only` names) and a
@@ -1761,10 +1795,11 @@ pub(crate) fn three_d_particle_steps_per_second(h_coefficient: f64) -> f64 {
 pub(crate) const SLAB_PARTICLE_STEPS_PER_SECOND: f64 = 2.5e5;
 
 /// Particle-steps per second of a native 2-D run (`fluid.dimensions = 2`) on the same
-/// machine: about 50 neighbours within 2h = 4 dx against the slab's 270 with images.
-/// Measured by `hydroelastic bench section` on the default case at T/4 and T/8 (README,
-/// "Native 2-D"), one thread.
-pub(crate) const PLANE_PARTICLE_STEPS_PER_SECOND: f64 = 1.0e6;
+/// machine: about 47 neighbours within 2h = 4 dx against the slab's 250 with images.
+/// `hydroelastic bench section` on one thread measured 1.44e6 and 1.55e6 on the
+/// default case at T/4 and T/8 (mDBC at h = 2 dx), where the slab ran at 2.4e5
+/// (docs/notes/2026-12-25-native-2d.md).
+pub(crate) const PLANE_PARTICLE_STEPS_PER_SECOND: f64 = 1.5e6;
 
 /// Where a run's fluid lives, for its cost: a 3-D tank, a quasi-2-D periodic slab, or
 /// the plane of a native 2-D run.
@@ -1934,8 +1969,15 @@ pub fn check(case: &Case) -> Result<()> {
     }
     let dx = rc.scheme.dx;
     let h = rc.scheme.h_coefficient * dx;
+    let space = match (rc.spec.section_layers, rc.scheme.dimensions().is_planar()) {
+        (Some(_), true) => "a 2-D section in native 2-D (fluid.dimensions = 2)".to_string(),
+        (Some(n), false) => format!(
+            "a 2-D section as a quasi-2-D periodic slab of {n} layer(s) (fluid.dimensions = 3)"
+        ),
+        (None, _) => "in 3-D".to_string(),
+    };
     println!(
-        "{}: dx = {dx} m, h = {h:.4} m, {} modes ({}), {} jobs",
+        "{}: {space}, dx = {dx} m, h = {h:.4} m, {} modes ({}), {} jobs",
         rc.name,
         rc.modes.len(),
         rc.modes

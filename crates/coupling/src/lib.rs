@@ -7,6 +7,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bilge;
+pub mod convergence;
 pub mod coupled;
 pub mod dispersion;
 pub mod forcing;

@@ -125,7 +125,7 @@ fn gpu_pair_terms_equal_the_cpu_ones() {
     antuono.density_diffusion = fluid_sph::DensityDiffusion::Antuono;
     rates_agree(db.setup(antuono), 200, "dam-break slab, Antuono diffusion");
     let tank = HydrostaticTank::adami(0.1);
-    rates_agree(tank.setup(tank.scheme()), 50, "still tank");
+    rates_agree(tank.setup(tank.scheme()), 50, "still tank in native 2-D");
 }
 
 #[test]
@@ -442,12 +442,13 @@ fn the_whole_step_on_the_gpu_follows_the_cpu_run() {
     whole_step_agrees(
         &still,
         100,
-        "still tank slab, half with a mirror at x = const",
+        "still tank in native 2-D, half with a mirror at x = const",
     );
 }
 
-/// The still tank slab (0.05 m particles) with ghost nodes on its walls, set moving in
-/// cells symmetric about its middle, and halved there by a symmetry plane at x = const.
+/// The still tank in native 2-D (0.05 m particles) with ghost nodes on its walls, set
+/// moving in cells symmetric about its middle, and halved there by a symmetry plane at
+/// x = const.
 fn moving_half_tank() -> Setup {
     let tank = HydrostaticTank::adami(0.05);
     let mut still = tank.setup(tank.scheme());
@@ -481,7 +482,9 @@ fn moving_half_tank() -> Setup {
 /// mDBC on the resident GPU step against the CPU backend: boundary particles with ghost
 /// nodes take the fluid's density there on the GPU as on the host. The 3-D dam break
 /// (walls with edges and corners) halved by the y = 0 symmetry plane, the periodic
-/// dam-break slab, and the still tank slab halved at x = const, all with mDBC walls.
+/// dam-break slab, the dam break in native 2-D (whose ghost-node system is the reduced
+/// one of the plane), and the still tank in native 2-D halved at x = const, all with
+/// mDBC walls.
 #[test]
 fn the_whole_step_with_mdbc_follows_the_cpu_run() {
     if !adapter_present() {
@@ -513,17 +516,23 @@ fn the_whole_step_with_mdbc_follows_the_cpu_run() {
         150,
         "dam-break slab (periodic y) with mDBC",
     );
+    let db = DamBreak::koshizuka_oka(20, Layout::Plane);
+    whole_step_agrees(
+        &mdbc(db.setup(db.scheme())),
+        150,
+        "dam break in native 2-D with mDBC",
+    );
     whole_step_agrees(
         &mdbc(moving_half_tank()),
         100,
-        "still tank slab with mDBC, half with a mirror at x = const",
+        "still tank in native 2-D with mDBC, half with a mirror at x = const",
     );
 }
 
 /// Particle shifting on the resident GPU step (gpu/shifting.wgsl) against the CPU
 /// backend's (cpu/shifting.rs): the 3-D dam break halved by the y = 0 symmetry plane
 /// with the Taylor correction, the periodic dam-break slab without it, and the moving
-/// still-tank slab with mDBC halved at x = const (the free surface's band and both
+/// still tank in native 2-D with mDBC halved at x = const (the free surface's band and both
 /// planes' mirror images). Each shifted run must also move away from the unshifted one
 /// by more than the agreement's tolerance (1e-3 dx) and 100 times more than the
 /// backends differ, so the shift is really applied; where corrected, the correction
@@ -591,7 +600,7 @@ fn the_whole_step_with_shifting_follows_the_cpu_run() {
     check(
         shifted(still, true),
         100,
-        "moving tank slab with mDBC and corrected shifting, half with a mirror at x = const",
+        "moving tank in native 2-D with mDBC and corrected shifting, half with a mirror at x = const",
     );
 }
 
