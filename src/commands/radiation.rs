@@ -90,6 +90,12 @@ pub struct EnergyBudget {
     pub laminar_viscosity: f64,
     /// Mean power taken by density diffusion (W).
     pub density_diffusion: f64,
+    /// The part of `density_diffusion` the still water's hydrostatic pressure makes
+    /// (`fluid_sph::Dissipation::density_diffusion_hydrostatic`), not a loss of the
+    /// motion's energy; the rest is what the diffusion takes from the motion's pressure
+    /// field (absent in older runs).
+    #[serde(default)]
+    pub density_diffusion_hydrostatic: Option<f64>,
     /// The same total dissipation in the still tank before the motion starts (mean over
     /// the last settling period; absent without settling): the scheme's background.
     pub at_rest: Option<f64>,
@@ -134,6 +140,11 @@ const DISSIPATION_COLUMNS: [&str; 3] = [
 /// energy.csv's columns of the boundary particles' compression power (absent from runs
 /// written before them).
 const COMPRESSION_COLUMNS: [&str; 2] = ["body_compression", "wall_compression"];
+
+/// energy.csv's column of the density diffusion's hydrostatic part
+/// (`fluid_sph::Dissipation::density_diffusion_hydrostatic`; absent from runs written
+/// before it).
+const DIFFUSION_HYDROSTATIC_COLUMN: &str = "density_diffusion_hydrostatic";
 
 /// The powers of energy.csv: α, laminar, diffusion, and where the file has them the
 /// body's and the walls' compression.
@@ -232,6 +243,13 @@ fn energy_budget(
     };
     let (means, compression) = power_means(&energy, window)?
         .with_context(|| format!("{}: no energy rows in the steady window", dir.display()))?;
+    let diffusion_hydrostatic = if energy.has_column(DIFFUSION_HYDROSTATIC_COLUMN) {
+        energy
+            .window_means(window, &[DIFFUSION_HYDROSTATIC_COLUMN])?
+            .map(|m| m[0])
+    } else {
+        None
+    };
     let body_at_rest = match rest_dir.map(|d| d.join("energy.csv")) {
         Some(path) if path.exists() => {
             let (m, c) = power_means(&NumericCsv::read(&path)?, window)?.with_context(|| {
@@ -260,6 +278,7 @@ fn energy_budget(
         artificial_viscosity: means[0],
         laminar_viscosity: means[1],
         density_diffusion: means[2],
+        density_diffusion_hydrostatic: diffusion_hydrostatic,
         at_rest,
         body_compression: compression.as_ref().map(|c| c[0]),
         wall_compression: compression.as_ref().map(|c| c[1]),
@@ -415,6 +434,7 @@ fn simulate_job(
             .into_iter()
             .chain(DISSIPATION_COLUMNS)
             .chain(COMPRESSION_COLUMNS)
+            .chain([DIFFUSION_HYDROSTATIC_COLUMN])
             .map(String::from)
             .collect(),
     ));
@@ -499,7 +519,10 @@ fn simulate_job(
         }
         if crossed(info.time, info.time + info.dt, probe_dt) {
             let e = sim.fluid_energy();
-            let d = sim.dissipation().map_err(anyhow::Error::from)?;
+            // the tank frame's still surface is at z = depth
+            let d = sim
+                .dissipation_below(Some(layout.depth))
+                .map_err(anyhow::Error::from)?;
             let row = [
                 e.kinetic,
                 e.potential,
@@ -509,6 +532,7 @@ fn simulate_job(
                 d.density_diffusion,
                 d.body_compression,
                 d.wall_compression,
+                d.density_diffusion_hydrostatic,
             ];
             let mut w = vec![sim.time()];
             w.extend(row.iter().map(|v| v * scale));
@@ -931,6 +955,13 @@ fn print_report(r: &JobReport) {
              (artificial viscosity {:.3e}, laminar {:.3e}, density diffusion {:.3e}){rest}",
             e.body_power, e.artificial_viscosity, e.laminar_viscosity, e.density_diffusion
         );
+        if let Some(hydrostatic) = e.density_diffusion_hydrostatic {
+            println!(
+                "  energy: of the density diffusion's {:.3e} W, {hydrostatic:.3e} W is the still water's hydrostatic pressure working on the volume it moves between depths, {:.3e} W the motion's pressure field",
+                e.density_diffusion,
+                e.density_diffusion - hydrostatic
+            );
+        }
         if let (Some(b), Some(w)) = (e.body_compression, e.wall_compression) {
             println!(
                 "  energy: the body particles' own compression takes {b:.4e} W of the body's \

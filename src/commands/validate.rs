@@ -412,8 +412,11 @@ pub fn standing_wave(
         100.0 * (base.period / theory - 1.0)
     );
     println!(
-        "amplitude decay {:.4}/s: the scheme damps like a fluid of ν = {:.4} m²/s (2νk² = rate)",
+        "amplitude decay {:.4} ± {:.4}/s, {:.2} ± {:.2} % of the amplitude a period: the scheme damps like a fluid of ν = {:.4} m²/s (2νk² = rate)",
         base.rate,
+        base.rate_error,
+        100.0 * (1.0 - (-base.rate * theory).exp()),
+        100.0 * base.rate_error * theory,
         base.rate / (2.0 * k * k)
     );
     if viscosity > 0.0 {

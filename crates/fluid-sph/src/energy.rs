@@ -41,6 +41,15 @@ pub struct Dissipation {
     /// Density diffusion (its change of the elastic energy; it can be of either sign
     /// locally, and with the hydrostatic correction also overall).
     pub density_diffusion: f64,
+    /// The part of `density_diffusion` that the still water's hydrostatic pressure
+    /// P_H = ρ₀ g (surface − z) makes, −Σ m P_H/ρ² Δ(dρ/dt): the diffusion's volume
+    /// changes, dV = −m dρ/ρ², moved between depths against the still water's pressure.
+    /// A diffusion that carries density up or down the tank (as the lattice's slow
+    /// compaction under gravity makes it do) gives or takes elastic energy there at a
+    /// rate of either sign that has nothing to do with a body's motion; the rest,
+    /// −Σ m (P − P_H)/ρ² Δ(dρ/dt), is what the diffusion takes from the motion's
+    /// pressure field. Zero where no surface was given.
+    pub density_diffusion_hydrostatic: f64,
     /// Σ m_b (P_b/ρ_b²) (dρ_b/dt) over the body's particles, dρ_b/dt the continuity
     /// rate the fluid gives them: what the body's work on the fluid loses to its
     /// particles' own compression. The pair terms of a body particle conserve energy

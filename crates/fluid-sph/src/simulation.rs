@@ -936,6 +936,13 @@ impl Simulation {
     /// (see [`crate::energy`]): three extra right-hand-side evaluations, the state is
     /// not changed.
     pub fn dissipation(&mut self) -> Result<Dissipation, SphError> {
+        self.dissipation_below(None)
+    }
+
+    /// [`Self::dissipation`], with the density diffusion's hydrostatic part
+    /// ([`Dissipation::density_diffusion_hydrostatic`]) for still water whose surface
+    /// is at height `surface`.
+    pub fn dissipation_below(&mut self, surface: Option<f64>) -> Result<Dissipation, SphError> {
         self.sync_host()?;
         let k = self.pair_constants(self.gravity_at(self.time));
         let no_diffusion = PairConstants {
@@ -956,6 +963,7 @@ impl Simulation {
         let no_av = rates(&PairConstants { alpha: 0.0, ..k }, k.alpha != 0.0)?;
         let no_lam = rates(&PairConstants { laminar4: 0.0, ..k }, k.laminar4 != 0.0)?;
         let no_diff = rates(&no_diffusion, k.diffusion != 0.0)?;
+        let g = self.gravity_at(self.time);
         let (p, eos) = (&self.parts, &self.constants.eos);
         // −Σ m v·Δa over fluid and body particles (walls do not move)
         let viscous = |without: &Rhs| -> f64 {
@@ -967,14 +975,19 @@ impl Simulation {
                 })
                 .sum()
         };
-        // −Σ m (P/ρ²) Δ(dρ/dt) over the fluid
-        let diffusive = |without: &Rhs| -> f64 {
+        // −Σ m (P/ρ²) Δ(dρ/dt) over the fluid, P the particle's pressure or the still
+        // water's at its height
+        let diffusive = |without: &Rhs, still: Option<f64>| -> f64 {
             (0..p.len())
                 .filter(|&i| p.kind[i] == Kind::Fluid)
                 .map(|i| {
                     let rho = p.rho[i];
                     let drho = (full.drho[i] - without.drho[i]) as f64;
-                    -p.mass[i] * eos.pressure(rho) / (rho * rho) * drho
+                    let pressure = match still {
+                        Some(top) => eos.rho0 * g * (top - p.pos[i][2]).max(0.0),
+                        None => eos.pressure(rho),
+                    };
+                    -p.mass[i] * pressure / (rho * rho) * drho
                 })
                 .sum()
         };
@@ -997,7 +1010,11 @@ impl Simulation {
         Ok(Dissipation {
             artificial_viscosity: no_av.as_ref().map_or(0.0, viscous),
             laminar_viscosity: no_lam.as_ref().map_or(0.0, viscous),
-            density_diffusion: no_diff.as_ref().map_or(0.0, diffusive),
+            density_diffusion: no_diff.as_ref().map_or(0.0, |w| diffusive(w, None)),
+            density_diffusion_hydrostatic: match (&no_diff, surface) {
+                (Some(w), Some(top)) => diffusive(w, Some(top)),
+                _ => 0.0,
+            },
             body_compression: compression(Kind::Body),
             wall_compression: compression(Kind::Wall),
         })

@@ -44,6 +44,9 @@ pub struct WaveDecay {
     /// Amplitude decay rate: least-squares slope of −ln(peak) over the half-period
     /// peaks after the first (1/s).
     pub rate: f64,
+    /// The standard error of that slope, from the scatter of the peaks about the fitted
+    /// line (1/s): the acoustic ripples and particle noise on the modal amplitude.
+    pub rate_error: f64,
     /// (time, |amplitude|) peak of each half period (s, m).
     pub peaks: Vec<(f64, f64)>,
 }
@@ -222,19 +225,23 @@ impl StandingWave {
         } else {
             f64::NAN
         };
+        let (rate, rate_error) = decay_rate(&peaks);
         Ok(WaveDecay {
             period: measured_period,
-            rate: decay_rate(&peaks),
+            rate,
+            rate_error,
             peaks,
         })
     }
 }
 
 /// Least-squares slope of −ln(peak) against time over the peaks after the first (the
-/// first half period still carries the start); NaN with fewer than three peaks.
-fn decay_rate(peaks: &[(f64, f64)]) -> f64 {
+/// first half period still carries the start), and its standard error
+/// √(Σ residual² / ((n − 2) Σ (t − t̄)²)); NaN with fewer than three peaks (the error
+/// NaN with fewer than four).
+fn decay_rate(peaks: &[(f64, f64)]) -> (f64, f64) {
     if peaks.len() < 3 {
-        return f64::NAN;
+        return (f64::NAN, f64::NAN);
     }
     let pts: Vec<(f64, f64)> = peaks[1..].iter().map(|&(t, a)| (t, a.ln())).collect();
     let n = pts.len() as f64;
@@ -242,7 +249,17 @@ fn decay_rate(peaks: &[(f64, f64)]) -> f64 {
     let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
     let sxy: f64 = pts.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum();
     let sxx: f64 = pts.iter().map(|p| (p.0 - mt).powi(2)).sum();
-    -sxy / sxx
+    let slope = sxy / sxx;
+    let residual: f64 = pts
+        .iter()
+        .map(|p| (p.1 - my - slope * (p.0 - mt)).powi(2))
+        .sum();
+    let error = if pts.len() > 2 {
+        (residual / ((n - 2.0) * sxx)).sqrt()
+    } else {
+        f64::NAN
+    };
+    (-slope, error)
 }
 
 #[cfg(test)]
@@ -257,8 +274,23 @@ mod tests {
                 (t, 0.05 * (-0.07 * t).exp())
             })
             .collect();
-        assert!((decay_rate(&peaks) - 0.07).abs() < 1e-12);
-        assert!(decay_rate(&peaks[..2]).is_nan());
+        let (rate, error) = decay_rate(&peaks);
+        assert!(
+            (rate - 0.07).abs() < 1e-12 && error < 1e-12,
+            "{rate} ± {error}"
+        );
+        assert!(decay_rate(&peaks[..2]).0.is_nan());
+        // peaks scattered by ±2 % about the same decay: the rate within its error
+        let noisy: Vec<(f64, f64)> = peaks
+            .iter()
+            .enumerate()
+            .map(|(i, &(t, a))| (t, a * if i % 2 == 0 { 1.02 } else { 0.98 }))
+            .collect();
+        let (rate, error) = decay_rate(&noisy);
+        assert!(
+            error > 1e-3 && (rate - 0.07).abs() < 3.0 * error,
+            "{rate} ± {error}"
+        );
     }
 
     #[test]
