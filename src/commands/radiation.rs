@@ -22,6 +22,7 @@ use crate::radiation_case::RadiationCase;
 use crate::runner::{RunPlan, Runner, SavedDriver};
 use coupling::fourier::{ANALYSIS_REVISION, harmonic_amplitude, whole_periods};
 use coupling::{Coefficient, ForceHistory, ForcedMotion, Job, JobResult, RadiationRun};
+use coupling::energy_regions::{REGIONS, section_region};
 use fluid_sph::Simulation;
 
 impl SavedDriver for ForcedMotion {}
@@ -96,6 +97,11 @@ pub struct EnergyBudget {
     /// field (absent in older runs).
     #[serde(default)]
     pub density_diffusion_hydrostatic: Option<f64>,
+    /// A section run's mean powers by region (`coupling::energy_regions::REGIONS`, in
+    /// order): (viscous terms, density diffusion less its hydrostatic part) in each (W;
+    /// absent for a barge and in older runs).
+    #[serde(default)]
+    pub regions: Option<Vec<(f64, f64)>>,
     /// The same total dissipation in the still tank before the motion starts (mean over
     /// the last settling period; absent without settling): the scheme's background.
     pub at_rest: Option<f64>,
@@ -140,6 +146,18 @@ const DISSIPATION_COLUMNS: [&str; 3] = [
 /// energy.csv's columns of the boundary particles' compression power (absent from runs
 /// written before them).
 const COMPRESSION_COLUMNS: [&str; 2] = ["body_compression", "wall_compression"];
+
+/// A section run's dissipation by region (`coupling::energy_regions`): for each region
+/// the viscous terms' power and the density diffusion's less its hydrostatic part.
+const ENERGY_REGIONS_FILE: &str = "energy_regions.csv";
+
+/// The columns of [`ENERGY_REGIONS_FILE`] after the time.
+fn region_columns() -> Vec<String> {
+    REGIONS
+        .iter()
+        .flat_map(|r| [format!("{r}_viscous"), format!("{r}_diffusion")])
+        .collect()
+}
 
 /// energy.csv's column of the density diffusion's hydrostatic part
 /// (`fluid_sph::Dissipation::density_diffusion_hydrostatic`; absent from runs written
@@ -243,6 +261,16 @@ fn energy_budget(
     };
     let (means, compression) = power_means(&energy, window)?
         .with_context(|| format!("{}: no energy rows in the steady window", dir.display()))?;
+    let region_file = dir.join(ENERGY_REGIONS_FILE);
+    let regions = if region_file.exists() {
+        let columns = region_columns();
+        let names: Vec<&str> = columns.iter().map(String::as_str).collect();
+        NumericCsv::read(&region_file)?
+            .window_means(window, &names)?
+            .map(|m| m.chunks(2).map(|c| (c[0], c[1])).collect())
+    } else {
+        None
+    };
     let diffusion_hydrostatic = if energy.has_column(DIFFUSION_HYDROSTATIC_COLUMN) {
         energy
             .window_means(window, &[DIFFUSION_HYDROSTATIC_COLUMN])?
@@ -279,6 +307,7 @@ fn energy_budget(
         laminar_viscosity: means[1],
         density_diffusion: means[2],
         density_diffusion_hydrostatic: diffusion_hydrostatic,
+        regions,
         at_rest,
         body_compression: compression.as_ref().map(|c| c[0]),
         wall_compression: compression.as_ref().map(|c| c[1]),
@@ -438,6 +467,16 @@ fn simulate_job(
             .map(String::from)
             .collect(),
     ));
+    // a section's budget by region too (coupling::energy_regions)
+    let regions_series = run.layout.slab.map(|_| {
+        series.push((
+            ENERGY_REGIONS_FILE,
+            std::iter::once("time".to_string())
+                .chain(region_columns())
+                .collect(),
+        ));
+        series.len() - 1
+    });
     let scale = run.layout.symmetry_factor;
     let period = job.period();
     let plan = RunPlan {
@@ -520,9 +559,35 @@ fn simulate_job(
         if crossed(info.time, info.time + info.dt, probe_dt) {
             let e = sim.fluid_energy();
             // the tank frame's still surface is at z = depth
-            let d = sim
-                .dissipation_below(Some(layout.depth))
+            let n = REGIONS.len();
+            let region_of = |p: &[f64; 3]| section_region(&layout, p).unwrap_or(0);
+            let by_region = sim
+                .dissipation_by_region(Some(layout.depth), n, &region_of)
                 .map_err(anyhow::Error::from)?;
+            let d = by_region.iter().fold(fluid_sph::Dissipation::default(), |a, b| {
+                fluid_sph::Dissipation {
+                    artificial_viscosity: a.artificial_viscosity + b.artificial_viscosity,
+                    laminar_viscosity: a.laminar_viscosity + b.laminar_viscosity,
+                    density_diffusion: a.density_diffusion + b.density_diffusion,
+                    density_diffusion_hydrostatic: a.density_diffusion_hydrostatic
+                        + b.density_diffusion_hydrostatic,
+                    body_compression: a.body_compression + b.body_compression,
+                    wall_compression: a.wall_compression + b.wall_compression,
+                }
+            });
+            if let Some(k) = regions_series {
+                let mut w = vec![sim.time()];
+                for r in &by_region {
+                    w.extend(
+                        [
+                            r.artificial_viscosity + r.laminar_viscosity,
+                            r.density_diffusion - r.density_diffusion_hydrostatic,
+                        ]
+                        .map(|v| v * scale),
+                    );
+                }
+                rec.row(k, &w)?;
+            }
             let row = [
                 e.kinetic,
                 e.potential,
@@ -960,6 +1025,17 @@ fn print_report(r: &JobReport) {
                 "  energy: of the density diffusion's {:.3e} W, {hydrostatic:.3e} W is the still water's hydrostatic pressure working on the volume it moves between depths, {:.3e} W the motion's pressure field",
                 e.density_diffusion,
                 e.density_diffusion - hydrostatic
+            );
+        }
+        if let Some(regions) = &e.regions {
+            let parts: Vec<String> = REGIONS
+                .iter()
+                .zip(regions)
+                .map(|(name, (v, d))| format!("{name} {v:.3e} + {d:.3e}"))
+                .collect();
+            println!(
+                "  energy by region (viscous + the diffusion's motion part, W): {}",
+                parts.join(", ")
             );
         }
         if let (Some(b), Some(w)) = (e.body_compression, e.wall_compression) {

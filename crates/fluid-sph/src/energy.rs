@@ -11,6 +11,10 @@
 //! power lost in the pairs), for the diffusion −Σ m_i (P_i/ρ_i²) Δ(dρ_i/dt) over the
 //! fluid (its change of the elastic energy).
 
+use crate::cpu::Rhs;
+use crate::eos::Tait;
+use crate::particles::{Kind, Particles};
+
 /// Energies of the fluid particles at one instant (J, over the simulated particles;
 /// mirror and periodic images are not counted).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -68,4 +72,78 @@ impl Dissipation {
     pub fn total(&self) -> f64 {
         self.artificial_viscosity + self.laminar_viscosity + self.density_diffusion
     }
+}
+
+/// The right-hand sides [`powers`] compares: of the whole scheme, and without each
+/// dissipative term (`None` where the term is off).
+pub(crate) struct Evaluations<'a> {
+    pub full: &'a Rhs,
+    pub no_artificial_viscosity: Option<&'a Rhs>,
+    pub no_laminar_viscosity: Option<&'a Rhs>,
+    pub no_diffusion: Option<&'a Rhs>,
+}
+
+/// Each particle's share of every power ([`Dissipation`]), summed by region: the
+/// viscous terms' −m v·Δa over fluid and body particles (walls do not move), the
+/// diffusion's −m (P/ρ²) Δ(dρ/dt) over the fluid (with P the still water's
+/// ρ₀ g (surface − z) for its hydrostatic part), and the boundary particles'
+/// m (P/ρ²) dρ/dt, ρ the density their pair terms used (mDBC's extrapolated one where
+/// it set it, `boundary_rho`).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn powers(
+    p: &Particles,
+    e: &Evaluations<'_>,
+    eos: &Tait,
+    gravity: f64,
+    surface: Option<f64>,
+    boundary_rho: &[f64],
+    regions: usize,
+    region_of: &(dyn Fn(&[f64; 3]) -> usize + Sync),
+) -> Vec<Dissipation> {
+    let full = e.full;
+    let viscous = |i: usize, without: Option<&Rhs>| -> f64 {
+        match without {
+            Some(w) if p.kind[i] != Kind::Wall => {
+                let (v, x, y) = (p.vel[i], full.acc[i], w.acc[i]);
+                -p.mass[i] * (0..3).map(|c| v[c] * (x[c] - y[c]) as f64).sum::<f64>()
+            }
+            _ => 0.0,
+        }
+    };
+    let diffusive = |i: usize, pressure: f64| -> f64 {
+        match e.no_diffusion {
+            Some(w) if p.kind[i] == Kind::Fluid => {
+                let rho = p.rho[i];
+                let drho = (full.drho[i] - w.drho[i]) as f64;
+                -p.mass[i] * pressure / (rho * rho) * drho
+            }
+            _ => 0.0,
+        }
+    };
+    let mut out = vec![Dissipation::default(); regions];
+    for i in 0..p.len() {
+        let Some(d) = out.get_mut(region_of(&p.pos[i])) else {
+            continue;
+        };
+        d.artificial_viscosity += viscous(i, e.no_artificial_viscosity);
+        d.laminar_viscosity += viscous(i, e.no_laminar_viscosity);
+        d.density_diffusion += diffusive(i, eos.pressure(p.rho[i]));
+        if let Some(top) = surface {
+            d.density_diffusion_hydrostatic +=
+                diffusive(i, eos.rho0 * gravity * (top - p.pos[i][2]).max(0.0));
+        }
+        if p.kind[i] != Kind::Fluid {
+            let rho = boundary_rho
+                .get(i)
+                .copied()
+                .filter(|r| r.is_finite())
+                .unwrap_or(p.rho[i]);
+            let power = p.mass[i] * eos.pressure(rho) / (rho * rho) * full.drho[i] as f64;
+            match p.kind[i] {
+                Kind::Body => d.body_compression += power,
+                _ => d.wall_compression += power,
+            }
+        }
+    }
+    out
 }

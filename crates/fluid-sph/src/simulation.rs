@@ -943,6 +943,17 @@ impl Simulation {
     /// ([`Dissipation::density_diffusion_hydrostatic`]) for still water whose surface
     /// is at height `surface`.
     pub fn dissipation_below(&mut self, surface: Option<f64>) -> Result<Dissipation, SphError> {
+        Ok(self.dissipation_by_region(surface, 1, &|_| 0)?[0])
+    }
+
+    /// [`Self::dissipation_below`] by region: each particle's share of every power goes
+    /// to region `region_of(position)` of `regions` (an index past them drops it).
+    pub fn dissipation_by_region(
+        &mut self,
+        surface: Option<f64>,
+        regions: usize,
+        region_of: &(dyn Fn(&[f64; 3]) -> usize + Sync),
+    ) -> Result<Vec<Dissipation>, SphError> {
         self.sync_host()?;
         let k = self.pair_constants(self.gravity_at(self.time));
         let no_diffusion = PairConstants {
@@ -963,61 +974,22 @@ impl Simulation {
         let no_av = rates(&PairConstants { alpha: 0.0, ..k }, k.alpha != 0.0)?;
         let no_lam = rates(&PairConstants { laminar4: 0.0, ..k }, k.laminar4 != 0.0)?;
         let no_diff = rates(&no_diffusion, k.diffusion != 0.0)?;
-        let g = self.gravity_at(self.time);
-        let (p, eos) = (&self.parts, &self.constants.eos);
-        // −Σ m v·Δa over fluid and body particles (walls do not move)
-        let viscous = |without: &Rhs| -> f64 {
-            (0..p.len())
-                .filter(|&i| p.kind[i] != Kind::Wall)
-                .map(|i| {
-                    let (v, x, y) = (p.vel[i], full.acc[i], without.acc[i]);
-                    -p.mass[i] * (0..3).map(|c| v[c] * (x[c] - y[c]) as f64).sum::<f64>()
-                })
-                .sum()
+        let evaluations = crate::energy::Evaluations {
+            full: &full,
+            no_artificial_viscosity: no_av.as_ref(),
+            no_laminar_viscosity: no_lam.as_ref(),
+            no_diffusion: no_diff.as_ref(),
         };
-        // −Σ m (P/ρ²) Δ(dρ/dt) over the fluid, P the particle's pressure or the still
-        // water's at its height
-        let diffusive = |without: &Rhs, still: Option<f64>| -> f64 {
-            (0..p.len())
-                .filter(|&i| p.kind[i] == Kind::Fluid)
-                .map(|i| {
-                    let rho = p.rho[i];
-                    let drho = (full.drho[i] - without.drho[i]) as f64;
-                    let pressure = match still {
-                        Some(top) => eos.rho0 * g * (top - p.pos[i][2]).max(0.0),
-                        None => eos.pressure(rho),
-                    };
-                    -p.mass[i] * pressure / (rho * rho) * drho
-                })
-                .sum()
-        };
-        // Σ m (P/ρ²) dρ/dt over one kind of boundary particle, ρ the density their pair
-        // terms used (mDBC's extrapolated one where it set it)
-        let mdbc_rho = &self.cpu.boundary_rho;
-        let compression = |kind: Kind| -> f64 {
-            (0..p.len())
-                .filter(|&i| p.kind[i] == kind)
-                .map(|i| {
-                    let rho = mdbc_rho
-                        .get(i)
-                        .copied()
-                        .filter(|r| r.is_finite())
-                        .unwrap_or(p.rho[i]);
-                    p.mass[i] * eos.pressure(rho) / (rho * rho) * full.drho[i] as f64
-                })
-                .sum()
-        };
-        Ok(Dissipation {
-            artificial_viscosity: no_av.as_ref().map_or(0.0, viscous),
-            laminar_viscosity: no_lam.as_ref().map_or(0.0, viscous),
-            density_diffusion: no_diff.as_ref().map_or(0.0, |w| diffusive(w, None)),
-            density_diffusion_hydrostatic: match (&no_diff, surface) {
-                (Some(w), Some(top)) => diffusive(w, Some(top)),
-                _ => 0.0,
-            },
-            body_compression: compression(Kind::Body),
-            wall_compression: compression(Kind::Wall),
-        })
+        Ok(crate::energy::powers(
+            &self.parts,
+            &evaluations,
+            &self.constants.eos,
+            self.gravity_at(self.time),
+            surface,
+            &self.cpu.boundary_rho,
+            regions,
+            region_of,
+        ))
     }
 
     /// The pair terms of the current state with constants `k`, into `out`; particle
