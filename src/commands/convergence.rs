@@ -16,7 +16,7 @@ use anyhow::{Context, Result};
 use crate::case::Case;
 use crate::commands::radiation::Parallel;
 use crate::plot::{Chart, Series, Style, write_chart};
-use coupling::convergence::{Extrapolation, Sample, extrapolate};
+use coupling::convergence::{Extrapolation, Sample, extrapolate, window_standard_error};
 use coupling::radiation::FrequencyOverride;
 use coupling::reference::section_scales;
 
@@ -76,9 +76,10 @@ struct Row {
     resolution: usize,
     dx_over_draft: f64,
     a: f64,
-    a_spread: f64,
+    /// Standard error of `a` over the windows a period apart.
+    a_error: f64,
     b: f64,
-    b_spread: f64,
+    b_error: f64,
     b_waves: f64,
     a_ref: f64,
     b_ref: f64,
@@ -201,15 +202,17 @@ pub fn run(cases: Vec<StudyCase>, study: &Study) -> Result<()> {
                     .max_by(|a, b| a.wavelengths.total_cmp(&b.wavelengths));
                 let (a_ref, b_ref) =
                     reference_at(&reference, c.omega).unwrap_or((f64::NAN, f64::NAN));
+                let (a_error, b_error) =
+                    window_errors(&dir.join(report.result.job.folder()).join("windows.csv"))?;
                 rows.push(Row {
                     label: sc.label.clone(),
                     omega_prime: wp,
                     resolution: n,
                     dx_over_draft: 1.0 / n as f64,
                     a: c.added_mass * sa,
-                    a_spread: c.added_mass_spread * sa,
+                    a_error: a_error * sa,
                     b: c.damping * sb,
-                    b_spread: c.damping_spread * sb,
+                    b_error: b_error * sb,
                     b_waves: wave
                         .and_then(|w| w.damping_from_waves)
                         .map_or(f64::NAN, |b| b * sb),
@@ -222,19 +225,29 @@ pub fn run(cases: Vec<StudyCase>, study: &Study) -> Result<()> {
     write_outputs(&rows, study)
 }
 
+/// The standard errors of the heave job's A and B in its `windows.csv`
+/// ([`coupling::convergence::window_standard_error`]).
+fn window_errors(path: &Path) -> Result<(f64, f64)> {
+    let table = crate::numeric_csv::NumericCsv::read(path)?;
+    Ok((
+        window_standard_error(table.column("added_mass")?),
+        window_standard_error(table.column("damping")?),
+    ))
+}
+
 /// The quantities of the study: name, value, scatter, reference of a row.
 type Quantity = (&'static str, fn(&Row) -> (f64, f64, f64));
 
 const QUANTITIES: [Quantity; 3] = [
-    ("a'", |r| (r.a, r.a_spread, r.a_ref)),
-    ("b'", |r| (r.b, r.b_spread, r.b_ref)),
-    // the wave's damping has no window spread of its own: the force's stands for it
-    ("b'_w", |r| (r.b_waves, r.b_spread, r.b_ref)),
+    ("a'", |r| (r.a, r.a_error, r.a_ref)),
+    ("b'", |r| (r.b, r.b_error, r.b_ref)),
+    // the wave's damping has no window error of its own: the force's stands for it
+    ("b'_w", |r| (r.b_waves, r.b_error, r.b_ref)),
 ];
 
 fn write_outputs(rows: &[Row], study: &Study) -> Result<()> {
     let mut table = String::from(
-        "case,omega_prime,resolution,dx_over_draft,added_mass,added_mass_spread,damping,damping_spread,damping_from_waves,reference_added_mass,reference_damping\n",
+        "case,omega_prime,resolution,dx_over_draft,added_mass,added_mass_error,damping,damping_error,damping_from_waves,reference_added_mass,reference_damping\n",
     );
     for r in rows {
         writeln!(
@@ -245,9 +258,9 @@ fn write_outputs(rows: &[Row], study: &Study) -> Result<()> {
             r.resolution,
             r.dx_over_draft,
             r.a,
-            r.a_spread,
+            r.a_error,
             r.b,
-            r.b_spread,
+            r.b_error,
             r.b_waves,
             r.a_ref,
             r.b_ref

@@ -20,9 +20,9 @@ use crate::numeric_csv::NumericCsv;
 use crate::plot::{Chart, Series, Style, write_chart};
 use crate::radiation_case::RadiationCase;
 use crate::runner::{RunPlan, Runner, SavedDriver};
+use coupling::energy_regions::{REGIONS, section_region};
 use coupling::fourier::{ANALYSIS_REVISION, harmonic_amplitude, whole_periods};
 use coupling::{Coefficient, ForceHistory, ForcedMotion, Job, JobResult, RadiationRun};
-use coupling::energy_regions::{REGIONS, section_region};
 use fluid_sph::Simulation;
 
 impl SavedDriver for ForcedMotion {}
@@ -564,17 +564,19 @@ fn simulate_job(
             let by_region = sim
                 .dissipation_by_region(Some(layout.depth), n, &region_of)
                 .map_err(anyhow::Error::from)?;
-            let d = by_region.iter().fold(fluid_sph::Dissipation::default(), |a, b| {
-                fluid_sph::Dissipation {
-                    artificial_viscosity: a.artificial_viscosity + b.artificial_viscosity,
-                    laminar_viscosity: a.laminar_viscosity + b.laminar_viscosity,
-                    density_diffusion: a.density_diffusion + b.density_diffusion,
-                    density_diffusion_hydrostatic: a.density_diffusion_hydrostatic
-                        + b.density_diffusion_hydrostatic,
-                    body_compression: a.body_compression + b.body_compression,
-                    wall_compression: a.wall_compression + b.wall_compression,
-                }
-            });
+            let d = by_region
+                .iter()
+                .fold(fluid_sph::Dissipation::default(), |a, b| {
+                    fluid_sph::Dissipation {
+                        artificial_viscosity: a.artificial_viscosity + b.artificial_viscosity,
+                        laminar_viscosity: a.laminar_viscosity + b.laminar_viscosity,
+                        density_diffusion: a.density_diffusion + b.density_diffusion,
+                        density_diffusion_hydrostatic: a.density_diffusion_hydrostatic
+                            + b.density_diffusion_hydrostatic,
+                        body_compression: a.body_compression + b.body_compression,
+                        wall_compression: a.wall_compression + b.wall_compression,
+                    }
+                });
             if let Some(k) = regions_series {
                 let mut w = vec![sim.time()];
                 for r in &by_region {

@@ -52,6 +52,21 @@ pub struct Extrapolation {
     pub chi2: f64,
 }
 
+/// The standard error of the mean of one-period window values stepped by a quarter
+/// period (as a radiation run's `windows.csv` holds them): windows that overlap are not
+/// independent, so the scatter is taken over every fourth one (windows a period apart,
+/// sharing no sample), s/√n; NaN with fewer than two such windows.
+pub fn window_standard_error(values: &[f64]) -> f64 {
+    let apart: Vec<f64> = values.iter().copied().step_by(4).collect();
+    let n = apart.len();
+    if n < 2 {
+        return f64::NAN;
+    }
+    let mean = apart.iter().sum::<f64>() / n as f64;
+    let var = apart.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+    (var / n as f64).sqrt()
+}
+
 /// The weighted linear least-squares fit of f = f₀ + C x: (f₀, C, residual, σ(f₀)).
 fn linear_fit(x: &[f64], f: &[f64], w: &[f64]) -> Option<(f64, f64, f64, f64)> {
     let (mut s, mut sx, mut sxx, mut sf, mut sxf) = (0.0, 0.0, 0.0, 0.0, 0.0);
@@ -185,6 +200,21 @@ mod tests {
         assert!((e.limit - 1.0).abs() < 1e-9 && e.gci == 0.0, "{e:?}");
         let two = &samples(1.0, 1.0, 1.0, &[0.25, 0.125]);
         assert!(extrapolate(two).is_none());
+    }
+
+    /// Windows a quarter period apart: every fourth is taken, and the error is their
+    /// standard deviation over √n.
+    #[test]
+    fn the_standard_error_takes_windows_a_period_apart() {
+        let values: Vec<f64> = (0..17)
+            .map(|i| if (i / 4) % 2 == 0 { 1.0 } else { 3.0 })
+            .collect();
+        // the windows 0, 4, 8, 12, 16: 1, 3, 1, 3, 1
+        let apart = [1.0, 3.0, 1.0, 3.0, 1.0];
+        let mean = 1.8;
+        let var = apart.iter().map(|v: &f64| (v - mean).powi(2)).sum::<f64>() / 4.0;
+        assert!((window_standard_error(&values) - (var / 5.0).sqrt()).abs() < 1e-12);
+        assert!(window_standard_error(&values[..4]).is_nan());
     }
 
     /// Noisy samples are weighed by their σ: a coarse sample far off the line but with

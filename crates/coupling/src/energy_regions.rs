@@ -63,7 +63,8 @@ mod tests {
         assert_eq!(region(1.6, keel + 0.7), 1);
         assert_eq!(region(4.0, 4.9), 2);
         assert_eq!(region(l.tank_hi[0] - 0.5, 4.9), 3);
-        let barge = TankLayout::barge(&hull, &TankDesign::with_depth(5.0), 2.5, 9.81, 0.25).unwrap();
+        let barge =
+            TankLayout::barge(&hull, &TankDesign::with_depth(5.0), 2.5, 9.81, 0.25).unwrap();
         assert_eq!(section_region(&barge, &[0.0; 3]), None);
     }
 }
