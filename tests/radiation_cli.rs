@@ -1513,3 +1513,85 @@ fn a_parallel_sweep_with_a_failed_job_starts_no_more_and_names_it() {
         "a job started after two had failed"
     );
 }
+
+/// `validate convergence` on the short-tank case at dx = T/3, T/4 and T/5: one sweep per
+/// spacing in its own folder, the table of a', b' and the wave damping per spacing
+/// against the case's potential flow, each quantity's order and limit, and the plot;
+/// a second call reads the finished jobs back and writes the same table.
+#[test]
+fn the_convergence_study_runs_a_sweep_per_spacing_and_fits_the_order() {
+    let _slot = common::solver_slot();
+    let out = common::temp_dir("rad", "convergence");
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let case = out.join("short.toml");
+    let text = short_tank_case(&["2.5057"])
+        + &format!(
+            "\n[reference]\ncsv = \"{}\"\n",
+            root.join("cases/reference/heave-rectangle-bt2.csv")
+                .display()
+        );
+    std::fs::write(&case, text).unwrap();
+    let study = || {
+        ok(&common::bin()
+            .args([
+                "validate",
+                "convergence",
+                "--quiet",
+                "--resolution",
+                "3,4,5",
+                "--omega",
+                "0.8",
+                "--case",
+            ])
+            .arg(&case)
+            .arg("--out")
+            .arg(&*out)
+            .output()
+            .unwrap())
+    };
+    let said = study();
+    for n in [3, 4, 5] {
+        assert!(
+            out.join(format!("short/T{n}/heave-w2.5057/result.json"))
+                .exists(),
+            "{said}"
+        );
+    }
+    let table = std::fs::read_to_string(out.join("convergence.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = table
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 3, "{table}");
+    for (row, n) in rows.iter().zip([3, 4, 5]) {
+        assert_eq!(&row[..3], &["short", "0.8", &n.to_string()], "{table}");
+        let value = |k: usize| row[k].parse::<f64>().unwrap();
+        // a plumbing test at 3-5 particles across the draft, three periods: a' within
+        // a factor 3 of potential flow's 0.825, a positive damping; the windows' errors
+        // need two windows a period apart, which three periods do not give (NaN)
+        assert!(value(4) > 0.825 / 3.0 && value(4) < 3.0 * 0.825, "{table}");
+        assert!(value(6) > 0.0 && value(8) > 0.0, "{table}");
+        assert!(value(5).is_nan() || value(5) > 0.0, "{table}");
+        assert_eq!(value(9), 0.825, "{table}");
+    }
+    let summary = std::fs::read_to_string(out.join("convergence_summary.csv")).unwrap();
+    let quantities: Vec<&str> = summary
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(2).unwrap())
+        .collect();
+    assert_eq!(quantities, ["a'", "b'", "b'_w"], "{summary}");
+    assert!(said.contains("order") && said.contains("vs ref"), "{said}");
+    assert!(out.join("plots/short-convergence.png").exists());
+    // the second study simulates nothing and writes the same table
+    let again = study();
+    assert!(
+        again.contains("0 to run") || !again.contains("to run"),
+        "{again}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("convergence.csv")).unwrap(),
+        table
+    );
+}

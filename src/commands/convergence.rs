@@ -228,10 +228,38 @@ pub fn run(cases: Vec<StudyCase>, study: &Study) -> Result<()> {
 /// The standard errors of the heave job's A and B in its `windows.csv`
 /// ([`coupling::convergence::window_standard_error`]).
 fn window_errors(path: &Path) -> Result<(f64, f64)> {
-    let table = crate::numeric_csv::NumericCsv::read(path)?;
+    let mut reader =
+        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+    let headers = reader.headers()?.clone();
+    let column = |name: &str| {
+        headers
+            .iter()
+            .position(|h| h == name)
+            .with_context(|| format!("{}: no column {name}", path.display()))
+    };
+    let (r, s, a, b) = (
+        column("mode_r")?,
+        column("mode_s")?,
+        column("added_mass")?,
+        column("damping")?,
+    );
+    let (mut added, mut damping) = (Vec::new(), Vec::new());
+    for record in reader.records() {
+        let record = record.with_context(|| format!("reading {}", path.display()))?;
+        if record.get(r) == Some("heave") && record.get(s) == Some("heave") {
+            let number = |k: usize| -> Result<f64> {
+                record
+                    .get(k)
+                    .and_then(|v| v.parse().ok())
+                    .with_context(|| format!("{}: a value is not a number", path.display()))
+            };
+            added.push(number(a)?);
+            damping.push(number(b)?);
+        }
+    }
     Ok((
-        window_standard_error(table.column("added_mass")?),
-        window_standard_error(table.column("damping")?),
+        window_standard_error(&added),
+        window_standard_error(&damping),
     ))
 }
 
