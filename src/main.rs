@@ -620,7 +620,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 threads: _,
                 quiet,
             } => {
-                let cases = if case.is_empty() {
+                let mut cases = if case.is_empty() {
                     commands::convergence::builtin_cases()?
                 } else {
                     case.iter()
@@ -635,6 +635,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                         })
                         .collect::<anyhow::Result<Vec<_>>>()?
                 };
+                for c in &mut cases {
+                    apply_backend(&mut c.case, &backend)?;
+                }
                 commands::convergence::run(
                     cases,
                     &commands::convergence::Study {
