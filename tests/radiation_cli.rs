@@ -51,9 +51,9 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
     // potential flow at ω' = 0.8 (shared/reference/README.md §4): a' = 0.825, b' = 0.213
     // with ρBT = 2000 kg/m and √(B/2g) = 0.3193 s
     let (a_ref, b_ref) = (0.825 * 2000.0, 0.213 * 2000.0 / (2.0f64 / 19.62).sqrt());
-    // Bounds for 4 particles across the draft (mDBC, h = 2 dx): the added mass within
-    // 20 %; the force-based damping comes out 1.5-2 times too high (README, "The
-    // rectangle with mDBC at h = 2 dx"), so it is bounded to a factor 2.5; the damping
+    // Bounds for 4 particles across the draft (mDBC, h = 2 dx, shifting): the added mass
+    // within 20 %; the force-based damping comes out 1.3-1.8 times too high at this
+    // spacing (docs/notes/2026-12-25-native-2d.md), so it is bounded to a factor 2.5; the damping
     // from the radiated wave half a wavelength out, within 30 % (one wavelength out the
     // wave has not yet fully arrived when the steady window opens).
     assert!(
@@ -75,7 +75,7 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
         "B from waves = {bw}, potential flow {b_ref}"
     );
     // the body's mean power over the steady window is the damping's, ½ B ω² q_a²; the
-    // artificial viscosity can only take energy out, and the laminar term is off
+    // case has no artificial viscosity (α = 0, shifting) and no laminar term
     let e = &report["energy"];
     let omega: f64 = row[2].parse().unwrap();
     let power = e["body_power"].as_f64().unwrap();
@@ -84,8 +84,19 @@ fn the_built_in_default_sweep_completes_and_compares_with_potential_flow() {
         (power / from_b - 1.0).abs() < 0.05,
         "body power {power} W, ½ B ω² q_a² = {from_b} W"
     );
-    assert!(e["artificial_viscosity"].as_f64().unwrap() > 0.0, "{e}");
+    assert_eq!(e["artificial_viscosity"].as_f64(), Some(0.0), "{e}");
     assert_eq!(e["laminar_viscosity"].as_f64(), Some(0.0));
+    // the budget by region: four regions, the diffusion's motion part a loss near the
+    // hull, and the hydrostatic part of the diffusion's power given
+    let regions = e["regions"].as_array().unwrap();
+    assert_eq!(regions.len(), 4, "{e}");
+    assert!(regions[0][1].as_f64().unwrap() > 0.0, "{e}");
+    assert!(
+        e["density_diffusion_hydrostatic"]
+            .as_f64()
+            .unwrap()
+            .is_finite()
+    );
     assert!(e["density_diffusion"].as_f64().unwrap().is_finite());
     let energy_csv = std::fs::read_to_string(out.join("heave-w2.5057/energy.csv")).unwrap();
     assert!(

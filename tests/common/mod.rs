@@ -58,16 +58,18 @@ impl Drop for TempDir {
 }
 
 /// The case text with its mDBC boundary at h = 2 dx and 4 wall layers replaced by plain
-/// DBC at h = 1.3 dx with 2 layers: about three times as fast on the CPU, and the form
-/// whose whole step runs on the GPU. Panics if the case did not have that form, so a
-/// changed case file cannot leave a test silently on mDBC.
+/// DBC at h = 1.3 dx with 2 layers, and its shifting (with α = 0) by the scheme's
+/// defaults (α = 0.01, no shifting): several times as fast on the CPU. Panics if the
+/// case did not have that form, so a changed case file cannot leave a test silently
+/// on mDBC or shifting.
 pub fn with_plain_dbc(text: &str) -> String {
     let plain = text
         .replace("h_coefficient = 2.0\nboundary = \"mdbc\"\n", "")
+        .replace("alpha = 0.0\nshifting = 2.0\n", "")
         .replace("layers = 4 ", "layers = 2 ");
     assert!(
-        !plain.contains("mdbc") && plain.contains("layers = 2 "),
-        "the case did not have mDBC at h = 2 dx with 4 layers:\n{plain}"
+        !plain.contains("mdbc") && !plain.contains("shifting =") && plain.contains("layers = 2 "),
+        "the case did not have mDBC at h = 2 dx, shifting and 4 layers:\n{plain}"
     );
     plain
 }
