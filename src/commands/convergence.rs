@@ -188,12 +188,7 @@ pub fn run(cases: Vec<StudyCase>, study: &Study) -> Result<()> {
                 study.quiet,
             )?;
             for (report, &wp) in reports.iter().zip(&study.omega_primes) {
-                let c = report
-                    .result
-                    .coefficients
-                    .iter()
-                    .find(|c| c.mode_r == "heave" && c.mode_s == "heave")
-                    .context("a heave job reports the heave-heave coefficient")?;
+                let c = report.heave()?;
                 // the probe farthest out: nearer the hull the local flow adds to the wave
                 let wave = report
                     .waves

@@ -77,6 +77,17 @@ pub struct JobReport {
     pub hull: Option<serde_json::Value>,
 }
 
+impl JobReport {
+    /// The heave-heave coefficient of a heave job (a 2-D section's).
+    pub(crate) fn heave(&self) -> Result<&Coefficient> {
+        self.result
+            .coefficients
+            .iter()
+            .find(|c| c.mode_r == "heave" && c.mode_s == "heave")
+            .context("a heave job reports the heave-heave coefficient")
+    }
+}
+
 /// Mean powers over the steady window, whole body (per metre for a slab): what the
 /// forced body puts into the fluid and what the scheme's dissipative terms take out
 /// (see `fluid_sph::energy`). Their ratio says how much of the measured damping is the

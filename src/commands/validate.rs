@@ -258,12 +258,7 @@ pub fn heave_rectangle(
     let mut checks = Vec::new();
     // one heave job per frequency, in the order of `omega_primes`
     for (report, &wp) in reports.iter().zip(omega_primes) {
-        let c = report
-            .result
-            .coefficients
-            .iter()
-            .find(|c| c.mode_r == "heave" && c.mode_s == "heave")
-            .context("a heave job reports the heave-heave coefficient")?;
+        let c = report.heave()?;
         // the probe nearest one wavelength out (SPH waves lose amplitude with distance,
         // and nearer the hull the local field adds to them)
         let wave = report.waves.iter().min_by(|a, b| {

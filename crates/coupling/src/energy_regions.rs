@@ -38,14 +38,7 @@ mod tests {
 
     #[test]
     fn points_fall_in_the_regions_round_the_section() {
-        let hull = BoxHull {
-            length: 1.0,
-            breadth: 2.0,
-            depth: 2.0,
-            draft: 1.0,
-            section: Default::default(),
-            bilge_radius: 0.0,
-        };
+        let hull = BoxHull::box_section(2.0, 1.0, 2.0);
         let l = TankLayout::section(
             &hull,
             &TankDesign::with_depth(5.0),

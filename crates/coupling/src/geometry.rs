@@ -61,6 +61,19 @@ pub enum SectionShape {
 }
 
 impl BoxHull {
+    /// A box section of breadth B and draft T with its deck `depth` above the keel,
+    /// sharp bilges, per metre of length (a 2-D section run's hull).
+    pub fn box_section(breadth: f64, draft: f64, depth: f64) -> Self {
+        Self {
+            length: 1.0,
+            breadth,
+            depth,
+            draft,
+            section: SectionShape::Box,
+            bilge_radius: 0.0,
+        }
+    }
+
     /// A circular section whose top is below the still water (its draft, the depth of
     /// its keel, exceeds its radius).
     pub fn is_submerged(&self) -> bool {

@@ -257,14 +257,7 @@ mod tests {
     use crate::geometry::{BoxHull, TankDesign};
 
     fn layout() -> TankLayout {
-        let hull = BoxHull {
-            length: 1.0,
-            breadth: 2.0,
-            depth: 2.0,
-            draft: 1.0,
-            section: Default::default(),
-            bilge_radius: 0.0,
-        };
+        let hull = BoxHull::box_section(2.0, 1.0, 2.0);
         TankLayout::section(
             &hull,
             &TankDesign::with_depth(5.0),

@@ -18,14 +18,7 @@ fn forced_heave_forces_agree_between_backends() {
         eprintln!("skipped: no GPU adapter ({e})");
         return;
     }
-    let hull = BoxHull {
-        length: 1.0,
-        breadth: 2.0,
-        depth: 2.0,
-        draft: 1.0,
-        section: Default::default(),
-        bilge_radius: 0.0,
-    };
+    let hull = BoxHull::box_section(2.0, 1.0, 2.0);
     // (mode, scheme, tank layers, simulated time): plain DBC at h = 1.3 dx with 2 layers,
     // and the radiation cases' mDBC at h = 2 dx with 4 (the ghost densities of walls and
     // hull on the GPU too), each over its first 0.6 s (about the quarter-period ramp)

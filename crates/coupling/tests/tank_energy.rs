@@ -14,14 +14,7 @@ use modes::{DisplacementModel, Mode};
 
 #[test]
 fn in_the_still_tank_the_diffusion_power_is_its_hydrostatic_part() {
-    let hull = BoxHull {
-        length: 1.0,
-        breadth: 2.0,
-        depth: 2.0,
-        draft: 1.0,
-        section: Default::default(),
-        bilge_radius: 0.0,
-    };
+    let hull = BoxHull::box_section(2.0, 1.0, 2.0);
     let design = TankDesign {
         half: false,
         layers: 4,

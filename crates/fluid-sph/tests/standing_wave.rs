@@ -30,14 +30,15 @@ fn standing_wave_period_and_damping_follow_linear_theory() {
          decay {:.4}/s without ν, {:.4}/s with ν = {nu}: added {added:.4}/s vs Lamb's 2νk² = {lamb:.4}/s",
         wave.dx, inviscid.period, inviscid.rate, viscous.rate
     );
-    // measured: 3.6 % short at λ/dx = 39 (README)
+    // measured: 4.9 % short at λ/dx = 39 in native 2-D at this h = 1.3 dx (3.6 % on the
+    // slab; at h = 2 dx the 2-D period is within 0.8 %: docs/notes/2026-12-25-native-2d.md)
     assert!(
         period_err.abs() < 0.05,
         "period {} vs {theory}",
         inviscid.period
     );
-    // the scheme's own damping at this resolution (measured 0.050/s over these 6
-    // periods, 0.048/s over 8): present, and not worse than this bound
+    // the scheme's own damping at this resolution (measured in native 2-D 0.030/s over
+    // these 6 periods, on the slab 0.050/s): present, and not worse than this bound
     assert!(
         inviscid.rate > 0.0 && inviscid.rate < 0.08,
         "rate {}",
@@ -45,7 +46,7 @@ fn standing_wave_period_and_damping_follow_linear_theory() {
     );
     // a laminar viscosity adds damping, but only part of Lamb's: the wave's strain sits
     // within 1/(2k) = 0.8 m of the surface, where the viscous term's kernel is cut
-    // (measured: 25 % of 2νk² over 6 periods, 29 % over 8; see README)
+    // (measured in native 2-D: 36 % of 2νk² over 6 periods; on the slab 25 %)
     assert!(
         added > 0.1 * lamb && added < 1.1 * lamb,
         "added decay {added} vs 2νk² = {lamb}"
