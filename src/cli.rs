@@ -170,9 +170,6 @@ pub(crate) enum Validation {
         /// Simulated time (s).
         #[arg(long, default_value_t = 20.0)]
         duration: f64,
-        /// Density diffusion.
-        #[arg(long, value_enum, default_value_t = DiffusionArg::Fourtakas)]
-        diffusion: DiffusionArg,
         /// Run as a quasi-2-D periodic slab (3-D, one particle layer, its kernel
         /// images) instead of native 2-D.
         #[arg(long)]
@@ -193,10 +190,6 @@ pub(crate) enum Validation {
         /// images) instead of native 2-D.
         #[arg(long)]
         slab: bool,
-        /// Smoothing length over particle spacing, h/dx [1.3, the solver's default;
-        /// the reference code's coefh = 1.3 means h = 1.3·√3 dx = 2.25 dx].
-        #[arg(long)]
-        h_coefficient: Option<f64>,
         /// No progress display.
         #[arg(long)]
         quiet: bool,
@@ -218,25 +211,9 @@ pub(crate) enum Validation {
         /// Periods to run after the start.
         #[arg(long, default_value_t = 8.0)]
         periods: f64,
-        /// Density diffusion.
-        #[arg(long, value_enum, default_value_t = DiffusionArg::Fourtakas)]
-        diffusion: DiffusionArg,
         /// Laminar viscosity ν (m²/s) for a second run; 0: none.
         #[arg(long, default_value_t = 0.0)]
         viscosity: f64,
-        /// Artificial viscosity α [the scheme's default, 0.01]; 0: none.
-        #[arg(long)]
-        alpha: Option<f64>,
-        /// Smoothing length over particle spacing, h/dx [1.3, the solver's default].
-        #[arg(long)]
-        h_coefficient: Option<f64>,
-        /// Particle shifting with coefficient A (usually 2) [off].
-        #[arg(long)]
-        shifting: Option<f64>,
-        /// With --shifting, correct shifted particles' density and velocity for where
-        /// they moved (Lind et al.'s Taylor correction; fluid.shifting_correction).
-        #[arg(long)]
-        shifting_correction: bool,
         /// Run as a quasi-2-D periodic slab (3-D, one particle layer, its kernel
         /// images) instead of native 2-D.
         #[arg(long)]
@@ -407,31 +384,6 @@ impl Command {
                     | BenchCase::Section { threads, .. },
             } => *threads,
             _ => None,
-        }
-    }
-}
-
-/// `--diffusion`: the density diffusion term of the validations.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub(crate) enum DiffusionArg {
-    /// Fourtakas et al. (2019): the hydrostatic part taken out, one-sided at the
-    /// boundaries.
-    Fourtakas,
-    /// Molteni & Colagrossi (2009).
-    Molteni,
-    /// Antuono et al. (2010), with the renormalised density gradients.
-    Antuono,
-    /// None.
-    None,
-}
-
-impl From<DiffusionArg> for fluid_sph::DensityDiffusion {
-    fn from(d: DiffusionArg) -> Self {
-        match d {
-            DiffusionArg::Fourtakas => Self::Fourtakas,
-            DiffusionArg::Molteni => Self::Molteni,
-            DiffusionArg::Antuono => Self::Antuono,
-            DiffusionArg::None => Self::None,
         }
     }
 }

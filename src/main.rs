@@ -47,6 +47,17 @@ fn prepare_run(
     Ok((case, out))
 }
 
+/// Refuses `--set` on a command that has no case or scheme to change, rather than
+/// running as if it had been applied.
+fn refuse_settings(overrides: &Overrides, command: &str) -> anyhow::Result<()> {
+    match overrides.set.first() {
+        Some(s) => anyhow::bail!(
+            "--set {s}: `{command}` runs a fixed benchmark and takes no --set (its options say what it varies)"
+        ),
+        None => Ok(()),
+    }
+}
+
 fn set_threads(threads: Option<usize>) -> anyhow::Result<()> {
     if let Some(n) = threads {
         if n == 0 {
@@ -159,23 +170,17 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             Validation::StillWater {
                 dx,
                 duration,
-                diffusion,
                 slab,
                 quiet,
             } => {
-                commands::validate::still_water(dx, duration, diffusion.into(), slab, quiet)?;
+                commands::validate::still_water(dx, duration, slab, &overrides.set, quiet)?;
             }
             Validation::StandingWave {
                 dx,
                 wavelength,
                 amplitude,
                 periods,
-                diffusion,
                 viscosity,
-                alpha,
-                h_coefficient,
-                shifting,
-                shifting_correction,
                 slab,
                 quiet,
             } => {
@@ -198,19 +203,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     );
                 }
                 commands::validate::standing_wave(
-                    dx,
-                    wavelength,
-                    amplitude,
-                    periods,
-                    commands::validate::WaveScheme {
-                        diffusion: diffusion.into(),
-                        alpha,
-                        h_coefficient,
-                        shifting,
-                        shifting_correction,
+                    commands::validate::WaveRun {
+                        dx,
+                        wavelength,
+                        amplitude,
+                        periods,
                         slab,
                     },
                     viscosity,
+                    &overrides.set,
                     quiet,
                 )?;
             }
@@ -218,7 +219,6 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 resolution,
                 three_d,
                 slab,
-                h_coefficient,
                 quiet,
             } => {
                 if resolution < 4 {
@@ -234,7 +234,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 } else {
                     fluid_sph::cases::Layout::Plane
                 };
-                commands::validate::dam_break(resolution, layout, h_coefficient, quiet)?;
+                commands::validate::dam_break(resolution, layout, &overrides.set, quiet)?;
             }
             Validation::HeaveRectangle {
                 dx,
@@ -243,7 +243,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 out,
                 quiet,
             } => {
-                commands::validate::heave_rectangle(dx, slab, &omega, &out, quiet)?;
+                commands::validate::heave_rectangle(dx, slab, &omega, &out, &overrides.set, quiet)?;
             }
             Validation::Convergence {
                 resolution,
@@ -289,7 +289,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 out,
                 quiet,
             } => {
-                commands::validate::heave_decay(dx, duration, &out, quiet)?;
+                commands::validate::heave_decay(dx, duration, &out, &overrides.set, quiet)?;
             }
             Validation::Wet2vb {
                 case,
@@ -298,7 +298,14 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 out,
                 quiet,
             } => {
-                commands::validate::wet_2vb(case.as_deref(), dx, duration, &out, quiet)?;
+                commands::validate::wet_2vb(
+                    case.as_deref(),
+                    dx,
+                    duration,
+                    &out,
+                    &overrides.set,
+                    quiet,
+                )?;
             }
         },
         Command::Bench {
@@ -311,6 +318,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     shifting,
                 },
         } => {
+            refuse_settings(&overrides, "bench dam-break")?;
             let b = commands::bench::backends(&backend)?;
             commands::bench::dam_break(&particles, steps.max(2), &b, &shifting)?;
         }
@@ -324,6 +332,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     shifting,
                 },
         } => {
+            refuse_settings(&overrides, "bench large")?;
             let b = commands::bench::backends(&backend)?;
             commands::bench::large(particles, steps.max(2), &b, &shifting)?;
         }
@@ -334,7 +343,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     duration,
                     threads: _,
                 },
-        } => commands::bench_section::section(&resolution, duration)?,
+        } => commands::bench_section::section(&resolution, duration, &overrides.set)?,
     }
     Ok(())
 }

@@ -1529,8 +1529,8 @@ fn check_warns_of_a_run_longer_than_its_steady_window() {
     let window = |text: &str| {
         text.lines()
             .find(|l| l.starts_with("heave-w1.6000"))
-            .and_then(|l| l.split("h  ").nth(1))
-            .map(str::to_string)
+            .and_then(|l| l.rsplit_once("  "))
+            .map(|(_, w)| w.to_string())
             .unwrap_or_else(|| panic!("no heave-w1.6000 row in {text}"))
     };
     for text in [&fitted_out, &plain_out] {

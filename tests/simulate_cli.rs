@@ -279,48 +279,63 @@ fn bad_fluid_input_names_the_key() {
     }
 }
 
-/// `validate dam-break --h-coefficient` goes through the scheme's own check.
+/// The validations that build their own tank take `--set fluid.*` as a case's
+/// `[fluid]` table: a value out of range is refused by the scheme's own check, which
+/// names the key, before anything runs (dam break, standing wave, still water alike).
 #[test]
-fn dam_break_validation_refuses_a_smoothing_length_out_of_range_naming_it() {
-    for h in ["0.5", "3", "nan"] {
-        let err = common::refused(
-            common::bin()
-                .args(["validate", "dam-break", "--quiet", "--resolution", "8"])
-                .args(["--h-coefficient", h]),
-            &format!("h = {h}"),
-        );
-        assert!(err.contains("--h-coefficient"), "{h}: {err}");
-    }
-}
-
-/// `validate standing-wave --alpha`, `--h-coefficient`, `--shifting` and
-/// `--shifting-correction` go through the scheme's own check, whose message names the
-/// key, before anything runs.
-#[test]
-fn standing_wave_validation_refuses_a_scheme_out_of_range_naming_it() {
-    for (arg, value, key) in [
-        ("--alpha", "-0.1", "fluid.alpha"),
-        ("--alpha", "nan", "fluid.alpha"),
-        ("--h-coefficient", "3", "fluid.h_coefficient"),
-        ("--shifting", "-2", "fluid.shifting"),
+fn validations_refuse_a_scheme_setting_out_of_range_naming_it() {
+    for (validation, setting, key) in [
+        (
+            "dam-break",
+            "fluid.h_coefficient=0.5",
+            "fluid.h_coefficient",
+        ),
+        ("dam-break", "fluid.h_coefficient=3", "fluid.h_coefficient"),
+        (
+            "dam-break",
+            "fluid.h_coefficient=nan",
+            "fluid.h_coefficient",
+        ),
+        ("standing-wave", "fluid.alpha=-0.1", "fluid.alpha"),
+        ("standing-wave", "fluid.alpha=nan", "fluid.alpha"),
+        (
+            "standing-wave",
+            "fluid.h_coefficient=3",
+            "fluid.h_coefficient",
+        ),
+        ("standing-wave", "fluid.shifting=-2", "fluid.shifting"),
+        // the Taylor correction corrects shifted particles, so it needs shifting
+        (
+            "standing-wave",
+            "fluid.shifting_correction=true",
+            "fluid.shifting_correction",
+        ),
+        (
+            "still-water",
+            "fluid.density_diffusion=lots",
+            "density_diffusion",
+        ),
     ] {
         let err = common::refused(
-            common::bin()
-                .args(["validate", "standing-wave", "--quiet"])
-                .arg(format!("{arg}={value}")),
-            &format!("{arg} {value}"),
+            common::bin().args(["validate", validation, "--quiet", "--set", setting]),
+            &format!("{validation} --set {setting}"),
         );
-        assert!(err.contains(key), "{arg} {value}: {err}");
+        assert!(
+            err.contains(key)
+                && err.contains(&format!("--set {}=", setting.split('=').next().unwrap())),
+            "{validation} --set {setting}: {err}"
+        );
     }
-    // the Taylor correction corrects shifted particles, so it needs --shifting
+    // a key of another table is refused naming the command: it has no case file
     let err = common::refused(
         common::bin().args([
             "validate",
             "standing-wave",
             "--quiet",
-            "--shifting-correction",
+            "--set",
+            "radiation.amplitude=0.1",
         ]),
-        "--shifting-correction alone",
+        "a radiation key",
     );
-    assert!(err.contains("fluid.shifting_correction"), "{err}");
+    assert!(err.contains("validate standing-wave"), "{err}");
 }

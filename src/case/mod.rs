@@ -21,7 +21,7 @@ pub use modes_spec::{ModesSpec, ShapeSource};
 pub use reference::{
     DEEP_WATER_TANH, JobDepth, LoadedReference, RECORD_PREFIX, ReferenceDepth, ReferenceSpec,
 };
-pub use set::Setting;
+pub use set::{Setting, apply_to_scheme};
 
 /// A whole case file.
 #[derive(Debug, Clone, Deserialize, Default)]

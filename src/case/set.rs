@@ -54,10 +54,16 @@ impl std::str::FromStr for Setting {
 /// key is made where the file has none.
 pub fn apply_to_text(text: &str, settings: &[Setting]) -> Result<String> {
     let mut root: toml::Table = toml::from_str(text).map_err(|e| anyhow::anyhow!("{e}"))?;
+    apply_to_table(&mut root, settings)?;
+    toml::to_string(&root).context("the case with --set applied")
+}
+
+/// `root` with `settings` applied, in order, as [`apply_to_text`] does to a file's.
+fn apply_to_table(root: &mut toml::Table, settings: &[Setting]) -> Result<()> {
     for s in settings {
         let dotted = s.path.join(".");
         let (last, tables) = s.path.split_last().context("a key")?;
-        let mut table = &mut root;
+        let mut table = &mut *root;
         for (i, name) in tables.iter().enumerate() {
             let entry = table
                 .entry(name.clone())
@@ -77,7 +83,61 @@ pub fn apply_to_text(text: &str, settings: &[Setting]) -> Result<String> {
         }
         table.insert(last.clone(), s.value.clone());
     }
-    toml::to_string(&root).context("the case with --set applied")
+    Ok(())
+}
+
+/// The settings as `--set` takes them, for an error's context.
+fn named(settings: &[Setting]) -> String {
+    settings
+        .iter()
+        .map(Setting::to_string)
+        .collect::<Vec<_>>()
+        .join(" --set ")
+}
+
+/// `scheme` with `settings` applied, for a command that builds its own tank and reads
+/// no case file (`validate standing-wave`, `still-water`, `dam-break`): `fluid.*` keys
+/// only, read and checked as a case file's `[fluid]` table is, after the command's own
+/// options.
+pub fn apply_to_scheme(
+    scheme: &fluid_sph::SchemeSpec,
+    settings: &[Setting],
+    command: &str,
+) -> Result<fluid_sph::SchemeSpec> {
+    if settings.is_empty() {
+        return Ok(scheme.clone());
+    }
+    if let Some(s) = settings
+        .iter()
+        .find(|s| s.path.len() < 2 || s.path[0] != "fluid")
+    {
+        bail!(
+            "--set {s}: `{command}` builds its own tank and reads no case file, so --set takes [fluid] keys only (e.g. --set fluid.delta=0.05)"
+        );
+    }
+    if let Some(s) = settings
+        .iter()
+        .find(|s| matches!(s.path[1].as_str(), "dx" | "dimensions"))
+    {
+        bail!(
+            "--set {s}: `{command}` lays out its own tank, whose spacing and space are its options (--dx or --resolution, --slab)"
+        );
+    }
+    let mut root = toml::Table::new();
+    root.insert(
+        "fluid".into(),
+        toml::Value::try_from(scheme).context("the command's scheme as a [fluid] table")?,
+    );
+    apply_to_table(&mut root, settings)?;
+    let fluid = root.remove("fluid").context("the [fluid] table")?;
+    let changed: fluid_sph::SchemeSpec = fluid
+        .try_into()
+        .map_err(|e: toml::de::Error| anyhow::anyhow!("{}", e.message()))
+        .with_context(|| format!("[fluid] with --set {}", named(settings)))?;
+    changed
+        .validate()
+        .with_context(|| format!("with --set {}", named(settings)))?;
+    Ok(changed)
 }
 
 impl Case {
@@ -87,13 +147,9 @@ impl Case {
         if settings.is_empty() {
             return Ok(self.clone());
         }
-        let named = settings
-            .iter()
-            .map(Setting::to_string)
-            .collect::<Vec<_>>()
-            .join(" --set ");
         let text = apply_to_text(&self.source, settings)?;
-        let mut case = Case::parse(&text).with_context(|| format!("with --set {named}"))?;
+        let mut case =
+            Case::parse(&text).with_context(|| format!("with --set {}", named(settings)))?;
         case.path.clone_from(&self.path);
         case.force_memory = self.force_memory;
         case.settings = [&self.settings[..], settings].concat();
@@ -156,5 +212,69 @@ mod tests {
             case.with_settings(&[set("fluid.dx.x=1")]).unwrap_err()
         );
         assert!(e.contains("fluid.dx is a value"), "{e}");
+    }
+
+    /// A validation's own scheme takes fluid.* settings as a case's [fluid] does, a
+    /// wrong key or value names itself, and another table is refused naming the command.
+    #[test]
+    fn a_built_scheme_takes_fluid_settings_only() {
+        let base = fluid_sph::SchemeSpec {
+            h_coefficient: 2.0,
+            shifting: Some(2.0),
+            ..fluid_sph::SchemeSpec::with_dx(0.25)
+        };
+        let same = apply_to_scheme(&base, &[], "validate standing-wave").unwrap();
+        assert_eq!(same, base);
+        let changed = apply_to_scheme(
+            &base,
+            &[set("fluid.delta=0.05"), set("fluid.density_diffusion=none")],
+            "validate standing-wave",
+        )
+        .unwrap();
+        assert_eq!(changed.delta, 0.05);
+        assert_eq!(changed.density_diffusion, fluid_sph::DensityDiffusion::None);
+        assert_eq!(
+            fluid_sph::SchemeSpec {
+                delta: base.delta,
+                density_diffusion: base.density_diffusion,
+                ..changed.clone()
+            },
+            base,
+            "nothing else changes"
+        );
+        let e = format!(
+            "{:#}",
+            apply_to_scheme(
+                &base,
+                &[set("radiation.amplitude=0.1")],
+                "validate dam-break"
+            )
+            .unwrap_err()
+        );
+        assert!(
+            e.contains("radiation.amplitude") && e.contains("validate dam-break"),
+            "{e}"
+        );
+        let e = format!(
+            "{:#}",
+            apply_to_scheme(&base, &[set("fluid.deltaa=0.1")], "validate still-water").unwrap_err()
+        );
+        assert!(
+            e.contains("deltaa") && e.contains("--set fluid.deltaa"),
+            "{e}"
+        );
+        let e = format!(
+            "{:#}",
+            apply_to_scheme(&base, &[set("fluid.delta=2")], "validate still-water").unwrap_err()
+        );
+        assert!(e.contains("fluid.delta") && e.contains("[0, 1]"), "{e}");
+        let e = format!(
+            "{:#}",
+            apply_to_scheme(&base, &[set("fluid.dx=0.1")], "validate still-water").unwrap_err()
+        );
+        assert!(
+            e.contains("--set fluid.dx=0.1") && e.contains("--dx"),
+            "{e}"
+        );
     }
 }

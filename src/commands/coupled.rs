@@ -246,13 +246,8 @@ pub fn check(case: &Case) -> Result<()> {
     let (nf, nw, nb) = l.particle_counts();
     let nf = if p.spec.vacuum { 0 } else { nf };
     let n = nf + nw + nb;
-    let e = crate::commands::radiation::RunEstimate::new(
-        &p.scheme,
-        l.depth,
-        n,
-        p.spec.duration,
-        crate::commands::radiation::FluidSpace::of(l),
-    );
+    let rate = crate::commands::radiation::Rates::new(&p.scheme).of(l.space())?;
+    let e = fluid_sph::cost::RunEstimate::new(&p.scheme, l.depth, n, p.spec.duration, &rate);
     let (c0, dt, steps) = (e.c0, e.dt, e.steps);
     println!(
         "{}: dx = {dx} m, h = {h:.4} m, c0 = {c0:.1} m/s, depth {:.2} m, tank {:.1} × {:.1} m; {nf} fluid and {} wall and body particles; dt ≈ {dt:.2e} s, {steps:.0} steps over {} s (release at {} s)",
@@ -274,9 +269,10 @@ pub fn check(case: &Case) -> Result<()> {
         );
     }
     println!(
-        "memory ≈ {:.1} MB, run time ≈ {:.2} h on 2 cores",
+        "memory ≈ {:.1} MB, run time ≈ {} at {}",
         e.memory / 1e6,
-        e.seconds / 3600.0
+        crate::progress::human_duration(e.seconds),
+        rate.describe()
     );
     println!("{:<8} {:>12} {:>12} {:>10}", "mode", "m_r", "k_r", "ω_dry");
     for (r, m) in p.st.modes.iter().enumerate() {

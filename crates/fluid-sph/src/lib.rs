@@ -14,6 +14,7 @@
 pub mod body;
 pub mod cases;
 pub mod checkpoint;
+pub mod cost;
 pub mod cpu;
 pub mod damping;
 pub mod dimensions;

@@ -1,6 +1,7 @@
 //! `check`: a radiation case's derived parameters, estimates and problems, printed.
 
 use super::*;
+use fluid_sph::cost::RunEstimate;
 
 /// Roughness of the hull's lattice wall above which its rubbing dominates the force
 /// damping (the submerged circle: 8.9 × potential flow's at 4.4e-3, 3.2 × at 8.0e-5;
@@ -151,15 +152,16 @@ pub fn check(case: &Case) -> Result<()> {
         "est. time"
     );
     let mut problems = Vec::new();
+    let mut rates = Rates::new(&rc.scheme);
     for job in rc.jobs() {
         let run = rc.run_for(&job)?;
         let l = &run.layout;
         let (nf, nw, nb) = l.particle_counts();
         let n = nf + nw + nb;
-        let e = RunEstimate::new(&rc.scheme, l.depth, n, run.duration, FluidSpace::of(l));
+        let e = RunEstimate::new(&rc.scheme, l.depth, n, run.duration, &rates.of(l.space())?);
         let (c0, dt, steps, mem, secs) = (e.c0, e.dt, e.steps, e.memory, e.seconds);
         println!(
-            "{:<14} {:>8.2} {:>7.2} {:>6.2} {:>7.1} {:>9.1} {:>9.1} {:>8} {:>9} {:>9.2e} {:>8.0} {:>9.1}M {:>8.1}h  {:.1}–{:.1} ({:.1} periods)",
+            "{:<14} {:>8.2} {:>7.2} {:>6.2} {:>7.1} {:>9.1} {:>9.1} {:>8} {:>9} {:>9.2e} {:>8.0} {:>9.1}M {:>9}  {:.1}–{:.1} ({:.1} periods)",
             job.folder(),
             l.wavelength,
             l.depth,
@@ -172,7 +174,7 @@ pub fn check(case: &Case) -> Result<()> {
             dt,
             steps,
             mem / 1e6,
-            secs / 3600.0,
+            crate::progress::human_duration(secs),
             run.steady.0,
             run.steady.1,
             (run.steady.1 - run.steady.0) / job.period()
@@ -200,6 +202,9 @@ pub fn check(case: &Case) -> Result<()> {
                 rc.hull.draft, l.draft
             );
         }
+    }
+    for line in rates.describe() {
+        println!("{line}");
     }
     println!(
         "{}",

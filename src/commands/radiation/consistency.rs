@@ -191,29 +191,3 @@ pub fn refuse_inconsistent(case: &Case, only: Option<(&str, f64)>) -> Result<()>
         )
     }
 }
-
-/// What `check` estimates for one run: speed of sound, time step, steps, memory and
-/// run time on this project's 2-core machine.
-pub(crate) struct RunEstimate {
-    /// c₀ for the water depth (m/s).
-    pub c0: f64,
-    /// The acoustic time step, or the viscous one when a laminar viscosity is set and
-    /// smaller, or the fixed step (s).
-    pub dt: f64,
-    /// Steps over the run.
-    pub steps: f64,
-    /// Host memory (bytes): [`fluid_sph::memory::BYTES_PER_PARTICLE`] a particle.
-    pub memory: f64,
-    /// Run time (s) at the measured rate of the layout on 2 cores
-    /// ([`SLAB_PARTICLE_STEPS_PER_SECOND`], [`three_d_particle_steps_per_second`]).
-    pub seconds: f64,
-}
-
-/// Particle-steps per second of a 3-D tank at h = 1.3 dx on this project's 2-core
-/// machine: the bench's dam break (docs/notes/2026-12-14-benchmarks.md); the coarse barge runs at 7.1e5,
-/// and the quick barge's heave job at 1.6 rad/s on DBC at dx = draft/5 (132,392
-/// particles, 11,707 steps in 1,897 s) at 8.2e5 over the whole job, 9.3e5 in its first
-/// minutes.
-/// At a larger h the rate falls as the kernel's neighbour volume grows: see
-/// [`three_d_particle_steps_per_second`].
-pub(crate) const PARTICLE_STEPS_PER_SECOND: f64 = 8e5;

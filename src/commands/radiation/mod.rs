@@ -131,41 +131,6 @@ mod tests {
         assert_eq!(key, "fluid.dx");
     }
 
-    /// The 3-D estimate at h = 2 dx against the coarse barge's measured rate with mDBC
-    /// at 2 dx (1.83e5 particle-steps/s on 2 cores; docs/notes/2026-12-14-barge-coarse.md): the
-    /// flat 8e5 of the 1.3 dx bench was 4.4 times too fast there.
-    #[test]
-    fn three_d_rate_at_two_dx_is_near_the_coarse_barge_measurement() {
-        let measured = 58_824.0 * 4_376.0 / 1_410.0;
-        let estimate = three_d_particle_steps_per_second(2.0);
-        assert!(
-            (estimate / measured - 1.0).abs() < 0.25,
-            "estimate {estimate:.3e} against measured {measured:.3e}"
-        );
-        assert_eq!(
-            three_d_particle_steps_per_second(REFERENCE_H_COEFFICIENT),
-            PARTICLE_STEPS_PER_SECOND
-        );
-    }
-
-    /// A run with particle shifting is estimated to take its measured 1.83 times as
-    /// long as the same run without; its other figures do not change.
-    #[test]
-    fn shifting_lengthens_the_run_time_estimate() {
-        let mut scheme = fluid_sph::SchemeSpec {
-            h_coefficient: 2.0,
-            ..fluid_sph::SchemeSpec::with_dx(0.25)
-        };
-        let plain = RunEstimate::new(&scheme, 5.0, 3_000, 20.0, FluidSpace::Slab);
-        scheme.shifting = Some(2.0);
-        let shifted = RunEstimate::new(&scheme, 5.0, 3_000, 20.0, FluidSpace::Slab);
-        assert!((shifted.seconds / plain.seconds - SHIFTING_COST).abs() < 1e-12);
-        assert_eq!(
-            (shifted.dt, shifted.steps, shifted.memory),
-            (plain.dt, plain.steps, plain.memory)
-        );
-    }
-
     /// The coarse barges (three spacings over the draft) are warned of, the default
     /// rectangle (four) and the paper's barge (dx = 1 m, 5.6) are not.
     #[test]

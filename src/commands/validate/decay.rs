@@ -322,9 +322,11 @@ pub fn heave_decay(
     dx: Option<f64>,
     duration: Option<f64>,
     out: &std::path::Path,
+    settings: &[crate::case::Setting],
     quiet: bool,
 ) -> Result<DecayCheck> {
-    let mut case = crate::builtin::parse(crate::builtin::HEAVE_DECAY_CASE, "heave-decay.toml")?;
+    let mut case = crate::builtin::parse(crate::builtin::HEAVE_DECAY_CASE, "heave-decay.toml")?
+        .with_settings(settings)?;
     adjust_coupled_case(&mut case, dx, duration)?;
     let hull = case.hull()?.clone();
     let spec = case
@@ -376,6 +378,7 @@ pub fn wet_2vb(
     dx: Option<f64>,
     duration: Option<f64>,
     out: &std::path::Path,
+    settings: &[crate::case::Setting],
     quiet: bool,
 ) -> Result<DecayCheck> {
     let mut case = match case_file {
@@ -383,7 +386,8 @@ pub fn wet_2vb(
         None => {
             crate::builtin::parse(crate::builtin::BARGE_2VB_DECAY_CASE, "barge-2vb-decay.toml")?
         }
-    };
+    }
+    .with_settings(settings)?;
     if case.coupled.is_none() {
         anyhow::bail!(
             "--case {}: has no [coupled] table (a variant of cases/barge-2vb-decay.toml is expected)",

@@ -41,11 +41,13 @@ pub fn heave_rectangle(
     slab: bool,
     omega_primes: &[f64],
     out: &std::path::Path,
+    settings: &[crate::case::Setting],
     quiet: bool,
 ) -> Result<Vec<HeaveCheck>> {
     use coupling::reference::{heave_rectangle_at, section_scales};
     let mut case =
-        crate::builtin::parse(crate::builtin::HEAVE_RECTANGLE_CASE, "heave-rectangle.toml")?;
+        crate::builtin::parse(crate::builtin::HEAVE_RECTANGLE_CASE, "heave-rectangle.toml")?
+            .with_settings(settings)?;
     let hull = case.hull()?.clone();
     let water = case.water()?.clone();
     let (sw, sa, sb) = section_scales(hull.breadth, hull.draft, water.density, water.gravity);

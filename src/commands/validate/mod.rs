@@ -11,7 +11,7 @@ use fluid_sph::cases::{
     DamBreak, HydrostaticTank, KOSHIZUKA_OKA, Layout, MARTIN_MOYCE, front_time_lag, interpolate,
 };
 use fluid_sph::standing_wave::{StandingWave, WaveDecay};
-use fluid_sph::{AtRest, DensityDiffusion, Kind, Simulation};
+use fluid_sph::{AtRest, Kind, Simulation};
 
 mod decay;
 mod heave;

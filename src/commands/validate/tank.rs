@@ -7,16 +7,16 @@ use super::*;
 pub fn still_water(
     dx: f64,
     duration: f64,
-    diffusion: DensityDiffusion,
     slab: bool,
+    settings: &[crate::case::Setting],
     quiet: bool,
 ) -> Result<()> {
     let mut tank = HydrostaticTank::adami(dx);
     if slab {
         tank.layout = Layout::Slab { layers: 1 };
     }
-    let mut scheme = tank.scheme();
-    scheme.density_diffusion = diffusion;
+    let scheme = crate::case::apply_to_scheme(&tank.scheme(), settings, "validate still-water")?;
+    let diffusion = scheme.density_diffusion;
     let mut sim = Simulation::new(tank.setup(scheme)).map_err(anyhow::Error::from)?;
     let n = sim.particles().len();
     println!(
@@ -78,17 +78,11 @@ pub fn still_water(
 pub fn dam_break(
     resolution: usize,
     layout: Layout,
-    h_coefficient: Option<f64>,
+    settings: &[crate::case::Setting],
     quiet: bool,
 ) -> Result<()> {
     let db = DamBreak::koshizuka_oka(resolution, layout);
-    let mut scheme = db.scheme();
-    if let Some(c) = h_coefficient {
-        scheme.h_coefficient = c;
-    }
-    scheme
-        .validate()
-        .map_err(|e| anyhow::anyhow!("--h-coefficient: {e}"))?;
+    let scheme = crate::case::apply_to_scheme(&db.scheme(), settings, "validate dam-break")?;
     let g = scheme.gravity;
     let hc = scheme.h_coefficient;
     let mut sim = Simulation::new(db.setup(scheme)).map_err(anyhow::Error::from)?;

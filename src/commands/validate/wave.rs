@@ -2,56 +2,50 @@
 
 use super::*;
 
-/// The scheme choices `validate standing-wave` takes from its command line.
+/// The wave `validate standing-wave` runs: its spacing, wavelength, amplitude, length
+/// of run, and the space (native 2-D, or the quasi-2-D slab).
 #[derive(Debug, Clone, Copy)]
-pub struct WaveScheme {
-    /// Density diffusion.
-    pub diffusion: DensityDiffusion,
-    /// Artificial viscosity α [the scheme's default].
-    pub alpha: Option<f64>,
-    /// h/dx [the scheme's default].
-    pub h_coefficient: Option<f64>,
-    /// Particle shifting's coefficient A [off].
-    pub shifting: Option<f64>,
-    /// Lind et al.'s Taylor correction of shifted particles (needs `shifting`).
-    pub shifting_correction: bool,
+pub struct WaveRun {
+    /// Particle spacing asked for (m); the one used fills the wavelength.
+    pub dx: f64,
+    /// Wavelength (m).
+    pub wavelength: f64,
+    /// Surface amplitude (m).
+    pub amplitude: f64,
+    /// Periods after the start.
+    pub periods: f64,
     /// A quasi-2-D periodic slab instead of native 2-D.
     pub slab: bool,
 }
 
 /// A linear standing wave (λ = `wavelength`, amplitude `amplitude`, half a wavelength
-/// deep) at spacing `dx` for `periods` periods: its period against the dispersion
-/// relation and its decay as an equivalent viscosity; with a laminar viscosity ν > 0 a
-/// second run without it gives the decay the term adds, against Lamb's 2νk².
+/// deep) at spacing `dx` for `periods` periods, on the solver's default scheme changed
+/// by `settings` (`--set fluid.*`): its period against the dispersion relation and its
+/// decay as an equivalent viscosity; with a laminar viscosity ν > 0 a second run
+/// without it gives the decay the term adds, against Lamb's 2νk².
 pub fn standing_wave(
-    dx: f64,
-    wavelength: f64,
-    amplitude: f64,
-    periods: f64,
-    choice: WaveScheme,
+    choice: WaveRun,
     viscosity: f64,
+    settings: &[crate::case::Setting],
     quiet: bool,
 ) -> Result<()> {
+    let WaveRun {
+        dx,
+        wavelength,
+        amplitude,
+        periods,
+        slab,
+    } = choice;
     let mut wave = StandingWave::new(dx, wavelength, amplitude);
-    if choice.slab {
+    if slab {
         wave.dimensions = fluid_sph::Dimensions::Three;
     }
-    let mut base_scheme = fluid_sph::SchemeSpec::with_dx(wave.dx);
-    let diffusion = choice.diffusion;
-    base_scheme.density_diffusion = diffusion;
-    if let Some(a) = choice.alpha {
-        base_scheme.alpha = a;
-    }
-    if let Some(c) = choice.h_coefficient {
-        base_scheme.h_coefficient = c;
-    }
-    base_scheme.shifting = choice.shifting;
-    base_scheme.shifting_correction = choice.shifting_correction;
-    base_scheme.validate().map_err(|e| {
-        anyhow::anyhow!(
-            "the scheme of --alpha, --h-coefficient, --shifting and --shifting-correction: {e}"
-        )
-    })?;
+    let base_scheme = crate::case::apply_to_scheme(
+        &fluid_sph::SchemeSpec::with_dx(wave.dx),
+        settings,
+        "validate standing-wave",
+    )?;
+    let diffusion = base_scheme.density_diffusion;
     let g = base_scheme.gravity;
     let k = wave.wavenumber();
     let run = |nu: f64| -> Result<WaveDecay> {
@@ -70,8 +64,8 @@ pub fn standing_wave(
         Ok(decay)
     };
     println!(
-        "standing wave ({}): λ = {wavelength} m, a = {amplitude} m, depth {} m, dx = {:.5} m (λ/dx = {:.0}, the spacing nearest --dx {dx} that fills λ), {diffusion:?} diffusion, α = {}, h = {} dx, shifting {:?}, {periods} periods after {:.2} s at rest",
-        if choice.slab {
+        "standing wave ({}): λ = {wavelength} m, a = {amplitude} m, depth {} m, dx = {:.5} m (λ/dx = {:.0}, the spacing nearest --dx {dx} that fills λ), {diffusion:?} diffusion (δ = {}), α = {}, h = {} dx, shifting {:?}, {periods} periods after {:.2} s at rest",
+        if slab {
             "quasi-2-D periodic slab"
         } else {
             "native 2-D"
@@ -79,6 +73,7 @@ pub fn standing_wave(
         wave.depth(),
         wave.dx,
         wavelength / wave.dx,
+        base_scheme.delta,
         base_scheme.alpha,
         base_scheme.h_coefficient,
         base_scheme.shifting,

@@ -158,3 +158,16 @@ pub(super) fn snap(x: f64, dx: f64) -> f64 {
 
 /// Fluid lattice points, body points and the body points' mDBC ghost offsets.
 pub(super) type SectionParticles = (Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<[f64; 3]>);
+
+impl TankLayout {
+    /// Where this tank's fluid lives, for a run's cost: the plane of a native 2-D
+    /// section, the quasi-2-D slab, or a 3-D tank.
+    pub fn space(&self) -> fluid_sph::cost::Space {
+        use fluid_sph::cost::Space;
+        match (self.slab.is_some(), self.planar) {
+            (_, true) => Space::Plane,
+            (true, false) => Space::Slab,
+            (false, false) => Space::ThreeD,
+        }
+    }
+}
