@@ -10,6 +10,7 @@ pub mod bilge;
 pub mod convergence;
 pub mod coupled;
 pub mod dataset;
+pub mod decay_check;
 pub mod dispersion;
 pub mod energy_regions;
 pub mod forcing;
