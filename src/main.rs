@@ -7,7 +7,6 @@ mod cli;
 mod coefficient_plots;
 mod commands;
 mod dry_modes;
-mod numeric_csv;
 mod plot;
 mod progress;
 mod radiation_case;

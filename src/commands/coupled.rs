@@ -13,11 +13,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::case::Case;
 use crate::dry_modes::analyse;
-use crate::numeric_csv::NumericCsv;
 use crate::plot::{Chart, Series, Style, write_chart};
 use crate::runner::{RunPlan, Runner, SavedDriver};
 use coupling::coupled::{Decay, decay};
 use coupling::modal::Work;
+use coupling::numeric_csv::NumericCsv;
 use coupling::{CoupledSpec, ModalDof, ModalStructure, TankLayout};
 use fluid_sph::{BodyDriver, Kind, Kinematics, Simulation};
 use modes::Mode;

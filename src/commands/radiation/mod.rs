@@ -16,11 +16,15 @@ use serde::{Deserialize, Serialize};
 
 use crate::case::Case;
 use crate::commands::simulate::crossed;
-use crate::numeric_csv::NumericCsv;
 use crate::radiation_case::RadiationCase;
 use crate::runner::{RunPlan, Runner, SavedDriver};
+use coupling::energy_budget::{
+    COMPRESSION_COLUMNS, DIFFUSION_HYDROSTATIC_COLUMN, DISSIPATION_COLUMNS, ENERGY_REGIONS_FILE,
+    EnergyBudget, energy_budget, region_columns,
+};
 use coupling::energy_regions::{REGIONS, section_region};
-use coupling::fourier::{ANALYSIS_REVISION, harmonic_amplitude, whole_periods};
+use coupling::fourier::{ANALYSIS_REVISION, harmonic_amplitude};
+use coupling::numeric_csv::NumericCsv;
 use coupling::{Coefficient, ForceHistory, ForcedMotion, Job, JobResult, RadiationRun};
 use fluid_sph::Simulation;
 

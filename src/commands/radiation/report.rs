@@ -63,65 +63,6 @@ impl JobReport {
     }
 }
 
-/// Mean powers over the steady window, whole body (per metre for a slab): what the
-/// forced body puts into the fluid and what the scheme's dissipative terms take out
-/// (see `fluid_sph::energy`). Their ratio says how much of the measured damping is the
-/// scheme's own dissipation rather than radiated waves.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct EnergyBudget {
-    /// Mean of −F_r q̇_r, the forced mode's power on the fluid (W).
-    pub body_power: f64,
-    /// Mean power taken by the artificial viscosity (W).
-    pub artificial_viscosity: f64,
-    /// Mean power taken by the laminar viscosity (W).
-    pub laminar_viscosity: f64,
-    /// Mean power taken by density diffusion (W).
-    pub density_diffusion: f64,
-    /// The part of `density_diffusion` the still water's hydrostatic pressure makes
-    /// (`fluid_sph::Dissipation::density_diffusion_hydrostatic`), not a loss of the
-    /// motion's energy; the rest is what the diffusion takes from the motion's pressure
-    /// field (absent in older runs).
-    #[serde(default)]
-    pub density_diffusion_hydrostatic: Option<f64>,
-    /// A section run's mean powers by region (`coupling::energy_regions::REGIONS`, in
-    /// order): (viscous terms, density diffusion less its hydrostatic part) in each (W;
-    /// absent for a barge and in older runs).
-    #[serde(default)]
-    pub regions: Option<Vec<(f64, f64)>>,
-    /// The same total dissipation in the still tank before the motion starts (mean over
-    /// the last settling period; absent without settling): the scheme's background.
-    pub at_rest: Option<f64>,
-    /// Mean power into the body particles' own compression
-    /// (`fluid_sph::Dissipation::body_compression`; absent in older runs).
-    #[serde(default)]
-    pub body_compression: Option<f64>,
-    /// The same for the wall particles.
-    #[serde(default)]
-    pub wall_compression: Option<f64>,
-    /// With `radiation.rest_run`: the same tank with the body at rest over the same
-    /// window, whose powers are the scheme's background in that tank (the still tank's
-    /// particle noise, and at h = 2 dx a density-diffusion line of some −300 W/m that
-    /// has nothing to do with the motion); the motion's share of each term is the
-    /// difference.
-    #[serde(default)]
-    pub body_at_rest: Option<RestPowers>,
-}
-
-/// The dissipative powers (W) of the body-at-rest run over a forced run's steady window.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RestPowers {
-    /// Artificial viscosity.
-    pub artificial_viscosity: f64,
-    /// Laminar viscosity.
-    pub laminar_viscosity: f64,
-    /// Density diffusion.
-    pub density_diffusion: f64,
-    /// The body particles' compression (absent from rest runs before it was written).
-    pub body_compression: Option<f64>,
-    /// The wall particles' compression (the same).
-    pub wall_compression: Option<f64>,
-}
-
 pub(super) fn wave_readings(
     run: &RadiationRun,
     rc: &RadiationCase,

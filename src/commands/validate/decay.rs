@@ -82,7 +82,7 @@ pub(super) fn decay_against_forced(
         .iter()
         .find(|m| m.name == mode)
         .with_context(|| format!("the coupled run has no mode {mode}"))?;
-    let mut record = crate::numeric_csv::NumericCsv::read(&decay_dir.join("coupled.csv"))?;
+    let mut record = coupling::numeric_csv::NumericCsv::read(&decay_dir.join("coupled.csv"))?;
     record.drop_before(spec.release_time)?;
     let q = record.column(&format!("q_{mode}"))?;
     let decay = crate::commands::coupled::decay_of_record(record.column("time")?, q, spec.duration)

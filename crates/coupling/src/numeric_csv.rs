@@ -4,12 +4,14 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use crate::CouplingError;
+
+type Result<T> = std::result::Result<T, CouplingError>;
 
 /// A numeric CSV read by its header (`coupled.csv`, and a radiation job's `forces.csv`,
 /// `energy.csv` and `waves.csv`), whose columns are looked up by name so that a column
 /// added to a record cannot shift what an analysis reads.
-pub(crate) struct NumericCsv {
+pub struct NumericCsv {
     path: PathBuf,
     headers: Vec<String>,
     columns: Vec<Vec<f64>>,
@@ -18,21 +20,26 @@ pub(crate) struct NumericCsv {
 impl NumericCsv {
     /// Reads every column; a cell that is not a number is an error naming its row and
     /// column (NaN written as `NaN` reads back as NaN).
-    pub(crate) fn read(path: &Path) -> Result<Self> {
-        let mut r =
-            csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-        let headers: Vec<String> = r.headers()?.iter().map(|h| h.trim().to_string()).collect();
+    pub fn read(path: &Path) -> Result<Self> {
+        let failed = |e: csv::Error| CouplingError::Io(format!("reading {}: {e}", path.display()));
+        let mut r = csv::Reader::from_path(path).map_err(failed)?;
+        let headers: Vec<String> = r
+            .headers()
+            .map_err(failed)?
+            .iter()
+            .map(|h| h.trim().to_string())
+            .collect();
         let mut columns = vec![Vec::new(); headers.len()];
         for (row, rec) in r.records().enumerate() {
-            let rec = rec.with_context(|| format!("reading {}", path.display()))?;
+            let rec = rec.map_err(failed)?;
             for (k, v) in rec.iter().enumerate().take(headers.len()) {
-                let value = v.trim().parse::<f64>().with_context(|| {
-                    format!(
-                        "{}: row {} of column {} is {v:?}, not a number",
+                let value = v.trim().parse::<f64>().map_err(|e| {
+                    CouplingError::Io(format!(
+                        "{}: row {} of column {} is {v:?}, not a number: {e}",
                         path.display(),
                         row + 2,
                         headers[k]
-                    )
+                    ))
                 })?;
                 columns[k].push(value);
             }
@@ -45,22 +52,24 @@ impl NumericCsv {
     }
 
     /// The column headed `name`, or an error naming the file and the column.
-    pub(crate) fn column(&self, name: &str) -> Result<&[f64]> {
+    pub fn column(&self, name: &str) -> Result<&[f64]> {
         self.headers
             .iter()
             .position(|h| h == name)
             .map(|k| self.columns[k].as_slice())
-            .with_context(|| format!("{} has no column {name}", self.path.display()))
+            .ok_or_else(|| {
+                CouplingError::Io(format!("{} has no column {name}", self.path.display()))
+            })
     }
 
     /// Whether the file has a column headed `name` (records written before it was added
     /// have not).
-    pub(crate) fn has_column(&self, name: &str) -> bool {
+    pub fn has_column(&self, name: &str) -> bool {
         self.headers.iter().any(|h| h == name)
     }
 
     /// The indices of the rows whose `time` lies in `window` (ends included).
-    pub(crate) fn rows_within(&self, window: (f64, f64)) -> Result<Vec<usize>> {
+    pub fn rows_within(&self, window: (f64, f64)) -> Result<Vec<usize>> {
         let time = self.column("time")?;
         Ok((0..time.len())
             .filter(|&k| time[k] >= window.0 && time[k] <= window.1)
@@ -69,11 +78,7 @@ impl NumericCsv {
 
     /// The means of the named columns over the rows whose `time` lies in `window`
     /// (ends included); `None` where no row does.
-    pub(crate) fn window_means(
-        &self,
-        window: (f64, f64),
-        names: &[&str],
-    ) -> Result<Option<Vec<f64>>> {
+    pub fn window_means(&self, window: (f64, f64), names: &[&str]) -> Result<Option<Vec<f64>>> {
         let inside = self.rows_within(window)?;
         if inside.is_empty() {
             return Ok(None);
@@ -89,7 +94,7 @@ impl NumericCsv {
     }
 
     /// Drops the rows whose `time` is before `t0` (the hold before a release).
-    pub(crate) fn drop_before(&mut self, t0: f64) -> Result<()> {
+    pub fn drop_before(&mut self, t0: f64) -> Result<()> {
         let first = self.column("time")?.partition_point(|&t| t < t0);
         for c in self.columns.iter_mut() {
             c.drain(..first);
@@ -104,9 +109,9 @@ mod tests {
 
     /// Reads `text` as a CSV file named `name`, written to the temporary folder and
     /// removed once read.
-    fn read(name: &str, text: &str) -> anyhow::Result<NumericCsv> {
+    fn read(name: &str, text: &str) -> super::Result<NumericCsv> {
         let path = std::env::temp_dir().join(format!(
-            "hydroelastic-numeric-csv-{}-{name}",
+            "coupling-numeric-csv-{}-{name}",
             std::process::id()
         ));
         std::fs::write(&path, text).unwrap();
