@@ -246,8 +246,10 @@ pub fn check(case: &Case) -> Result<()> {
     let (nf, nw, nb) = l.particle_counts();
     let nf = if p.spec.vacuum { 0 } else { nf };
     let n = nf + nw + nb;
-    let rate = crate::commands::radiation::Rates::new(&p.scheme).of(l.space())?;
-    let e = fluid_sph::cost::RunEstimate::new(&p.scheme, l.depth, n, p.spec.duration, &rate);
+    let mut rates = crate::commands::radiation::Rates::new(&p.scheme);
+    let rate = rates.of(l.space());
+    let e =
+        fluid_sph::cost::RunEstimate::new(&p.scheme, l.depth, n, p.spec.duration, rate.as_ref());
     let (c0, dt, steps) = (e.c0, e.dt, e.steps);
     println!(
         "{}: dx = {dx} m, h = {h:.4} m, c0 = {c0:.1} m/s, depth {:.2} m, tank {:.1} × {:.1} m; {nf} fluid and {} wall and body particles; dt ≈ {dt:.2e} s, {steps:.0} steps over {} s (release at {} s)",
@@ -269,11 +271,22 @@ pub fn check(case: &Case) -> Result<()> {
         );
     }
     println!(
-        "memory ≈ {:.1} MB, run time ≈ {} at {}",
+        "memory ≈ {:.1} MB{}",
         e.memory / 1e6,
-        crate::progress::human_duration(e.seconds),
-        rate.describe()
+        match (e.seconds, &rate) {
+            (Some(s), Some(r)) => format!(
+                ", run time ≈ {} at {}",
+                crate::progress::human_duration(s),
+                r.describe()
+            ),
+            _ => String::new(),
+        }
     );
+    if rate.is_none() {
+        for line in rates.describe() {
+            println!("{line}");
+        }
+    }
     println!("{:<8} {:>12} {:>12} {:>10}", "mode", "m_r", "k_r", "ω_dry");
     for (r, m) in p.st.modes.iter().enumerate() {
         let state = &p.spec.modes[&m.name];

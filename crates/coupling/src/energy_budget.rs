@@ -137,7 +137,7 @@ pub struct RestPowers {
 pub fn mean_body_power(samples: &[(f64, f64, f64)]) -> Option<f64> {
     let (first, last) = (samples.first()?, samples.last()?);
     let span = last.0 - first.0;
-    if !(span > 0.0) {
+    if span.is_nan() || span <= 0.0 {
         return None;
     }
     let mean_force = samples.iter().map(|s| s.2).sum::<f64>() / samples.len() as f64;

@@ -142,19 +142,20 @@ pub struct RunEstimate {
     pub steps: f64,
     /// Host memory (bytes): [`crate::memory::BYTES_PER_PARTICLE`] a particle.
     pub memory: f64,
-    /// Wall-clock time (s): the run's particle-steps at the measured rate.
-    pub seconds: f64,
+    /// Wall-clock time (s): the run's particle-steps at the measured rate; none where
+    /// no rate could be measured.
+    pub seconds: Option<f64>,
 }
 
 impl RunEstimate {
     /// The estimate for `particles` particles in water `depth` deep over `duration`
-    /// simulated seconds, at `rate`.
+    /// simulated seconds, at `rate` (no run time without one).
     pub fn new(
         scheme: &SchemeSpec,
         depth: f64,
         particles: usize,
         duration: f64,
-        rate: &MeasuredRate,
+        rate: Option<&MeasuredRate>,
     ) -> Self {
         let h = scheme.h_coefficient * scheme.dx;
         let c0 = scheme.speed_of_sound(depth);
@@ -168,7 +169,7 @@ impl RunEstimate {
             dt,
             steps,
             memory: crate::memory::needed(particles as f64),
-            seconds: particles as f64 * steps / rate.particle_steps_per_second,
+            seconds: rate.map(|r| particles as f64 * steps / r.particle_steps_per_second),
         }
     }
 }
@@ -224,21 +225,24 @@ mod tests {
             space: Space::Plane,
         };
         let scheme = SchemeSpec::with_dx(0.25);
-        let e = RunEstimate::new(&scheme, 4.0, 10_000, 20.0, &rate);
+        let e = RunEstimate::new(&scheme, 4.0, 10_000, 20.0, Some(&rate));
+        let seconds = e.seconds.unwrap();
         let h = scheme.h_coefficient * 0.25;
         let c0 = scheme.coef_sound * (scheme.gravity * 4.0).sqrt();
         assert!((e.c0 / c0 - 1.0).abs() < 1e-12);
         assert!((e.dt / (scheme.cfl * h / (1.03 * c0)) - 1.0).abs() < 1e-12);
-        assert!((e.seconds - 10_000.0 * 20.0 / e.dt / 1e6).abs() < 1e-9 * e.seconds);
-        let twice = RunEstimate::new(&scheme, 4.0, 20_000, 20.0, &rate);
-        assert!((twice.seconds / e.seconds - 2.0).abs() < 1e-12);
-        let longer = RunEstimate::new(&scheme, 4.0, 10_000, 40.0, &rate);
-        assert!((longer.seconds / e.seconds - 2.0).abs() < 1e-12);
+        assert!((seconds - 10_000.0 * 20.0 / e.dt / 1e6).abs() < 1e-9 * seconds);
+        let twice = RunEstimate::new(&scheme, 4.0, 20_000, 20.0, Some(&rate));
+        assert!((twice.seconds.unwrap() / seconds - 2.0).abs() < 1e-12);
+        let longer = RunEstimate::new(&scheme, 4.0, 10_000, 40.0, Some(&rate));
+        assert!((longer.seconds.unwrap() / seconds - 2.0).abs() < 1e-12);
+        let unmeasured = RunEstimate::new(&scheme, 4.0, 10_000, 20.0, None);
+        assert_eq!((unmeasured.seconds, unmeasured.dt), (None, e.dt));
         let viscous = SchemeSpec {
             laminar_viscosity: 100.0,
             ..scheme
         };
-        let v = RunEstimate::new(&viscous, 4.0, 10_000, 20.0, &rate);
+        let v = RunEstimate::new(&viscous, 4.0, 10_000, 20.0, Some(&rate));
         assert!((v.dt - 0.125 * h * h / 100.0).abs() < 1e-15 && v.dt < e.dt);
     }
 }

@@ -158,7 +158,13 @@ pub fn check(case: &Case) -> Result<()> {
         let l = &run.layout;
         let (nf, nw, nb) = l.particle_counts();
         let n = nf + nw + nb;
-        let e = RunEstimate::new(&rc.scheme, l.depth, n, run.duration, &rates.of(l.space())?);
+        let e = RunEstimate::new(
+            &rc.scheme,
+            l.depth,
+            n,
+            run.duration,
+            rates.of(l.space()).as_ref(),
+        );
         let (c0, dt, steps, mem, secs) = (e.c0, e.dt, e.steps, e.memory, e.seconds);
         println!(
             "{:<14} {:>8.2} {:>7.2} {:>6.2} {:>7.1} {:>9.1} {:>9.1} {:>8} {:>9} {:>9.2e} {:>8.0} {:>9.1}M {:>9}  {:.1}–{:.1} ({:.1} periods)",
@@ -174,7 +180,7 @@ pub fn check(case: &Case) -> Result<()> {
             dt,
             steps,
             mem / 1e6,
-            crate::progress::human_duration(secs),
+            secs.map_or("unknown".into(), crate::progress::human_duration),
             run.steady.0,
             run.steady.1,
             (run.steady.1 - run.steady.0) / job.period()

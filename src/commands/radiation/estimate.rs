@@ -3,7 +3,6 @@
 
 use std::time::Duration;
 
-use anyhow::{Context, Result};
 use fluid_sph::SchemeSpec;
 use fluid_sph::cost::{MeasuredRate, Space};
 
@@ -11,10 +10,12 @@ use fluid_sph::cost::{MeasuredRate, Space};
 /// calibration tank at h = 2 dx on one thread, short against a `check`.
 pub(crate) const CALIBRATION_TIME: Duration = Duration::from_millis(300);
 
-/// The measured rates of one scheme, by space, each measured when first asked for.
+/// The measured rates of one scheme, by space, each measured when first asked for; a
+/// space whose still tank did not run (a scheme that goes unstable at rest) has none,
+/// and says why.
 pub(crate) struct Rates {
     scheme: SchemeSpec,
-    measured: Vec<MeasuredRate>,
+    measured: Vec<(Space, Result<MeasuredRate, String>)>,
 }
 
 impl Rates {
@@ -25,22 +26,30 @@ impl Rates {
         }
     }
 
-    /// The rate in `space`, measured now if it has not been.
-    pub(crate) fn of(&mut self, space: Space) -> Result<MeasuredRate> {
-        if let Some(r) = self.measured.iter().find(|r| r.space == space) {
-            return Ok(*r);
+    /// The rate in `space`, measured now if it has not been; none where the
+    /// calibration tank did not run.
+    pub(crate) fn of(&mut self, space: Space) -> Option<MeasuredRate> {
+        if let Some((_, r)) = self.measured.iter().find(|(s, _)| *s == space) {
+            return r.as_ref().ok().copied();
         }
-        let r = MeasuredRate::measure(&self.scheme, space, CALIBRATION_TIME)
-            .with_context(|| format!("measuring this machine's rate in {}", space.describe()))?;
-        self.measured.push(r);
-        Ok(r)
+        let r =
+            MeasuredRate::measure(&self.scheme, space, CALIBRATION_TIME).map_err(|e| e.to_string());
+        let rate = r.as_ref().ok().copied();
+        self.measured.push((space, r));
+        rate
     }
 
-    /// What was measured, a line each.
+    /// What was measured, a line each, and a warning for each space that could not be.
     pub(crate) fn describe(&self) -> Vec<String> {
         self.measured
             .iter()
-            .map(|r| format!("est. time at {}", r.describe()))
+            .map(|(space, r)| match r {
+                Ok(r) => format!("est. time at {}", r.describe()),
+                Err(e) => format!(
+                    "warning: no run-time estimate in {}: a still tank of this scheme did not run ({e}); the case's runs may not either",
+                    space.describe()
+                ),
+            })
             .collect()
     }
 }
