@@ -8,7 +8,6 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 
-use crate::radiation_case::RadiationCase;
 use fluid_sph::{Dimensions, Simulation};
 
 /// One timed run: the case at one spacing in one space.
@@ -40,7 +39,7 @@ fn time_one(
         .context("the default case has [fluid]")?;
     fluid.dx = draft / resolution as f64;
     fluid.dimensions = Some(dimensions);
-    let rc = RadiationCase::from_case(&case)?;
+    let rc = crate::radiation_case::from_case(&case)?;
     let job = rc
         .jobs()
         .into_iter()

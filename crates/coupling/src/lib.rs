@@ -7,6 +7,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bilge;
+pub mod consistency;
 pub mod convergence;
 pub mod coupled;
 pub mod dataset;
@@ -24,6 +25,7 @@ pub mod numeric_csv;
 pub mod pair_checks;
 pub mod phase_average;
 pub mod radiation;
+pub mod radiation_case;
 pub mod reference;
 pub mod reference_comparison;
 pub mod rest_force;

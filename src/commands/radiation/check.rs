@@ -1,6 +1,7 @@
 //! `check`: a radiation case's derived parameters, estimates and problems, printed.
 
 use super::*;
+use coupling::consistency::draft_problem;
 use fluid_sph::cost::RunEstimate;
 
 /// Roughness of the hull's lattice wall above which its rubbing dominates the force
@@ -105,7 +106,7 @@ pub(super) fn describe_coarse_draft(draft: f64, dx: f64) -> Option<String> {
 /// `hydroelastic check <case>`: the derived parameters of every job, and the case's
 /// inconsistencies as errors.
 pub fn check(case: &Case) -> Result<()> {
-    let rc = RadiationCase::from_case(case)?;
+    let rc = crate::radiation_case::from_case(case)?;
     if let Some(d) = &case.description {
         println!("{d}");
     }

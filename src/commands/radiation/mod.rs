@@ -85,7 +85,7 @@ mod tests {
             .unwrap()
             .replace("modes = [", "rest_run = true\nmodes = [");
         let case = Case::parse(&text).unwrap();
-        let rc = RadiationCase::from_case(&case).unwrap();
+        let rc = crate::radiation_case::from_case(&case).unwrap();
         let jobs = rc.jobs();
         let (heave, bending) = (
             jobs.iter().find(|j| j.mode == "heave").unwrap(),
@@ -108,7 +108,7 @@ mod tests {
         check_rest_run(&rc, heave, &out).unwrap();
         check_rest_run(&rc, bending, &out).unwrap();
         let deeper = Case::parse(&text.replace("depth = 15.0", "depth = 16.0")).unwrap();
-        let deeper = RadiationCase::from_case(&deeper).unwrap();
+        let deeper = crate::radiation_case::from_case(&deeper).unwrap();
         let job = deeper.jobs().into_iter().find(|j| j.mode == "2VB").unwrap();
         let e = check_rest_run(&deeper, &job, &out).unwrap_err().to_string();
         assert!(e.contains("tank.depth = 15"), "{e}");

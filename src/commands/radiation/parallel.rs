@@ -156,7 +156,7 @@ pub(super) fn run_parallel(
                 cmd.arg("--resume");
             }
             for s in &rc.settings {
-                cmd.arg("--set").arg(s.to_string());
+                cmd.arg("--set").arg(s);
             }
             if rc.force_memory {
                 cmd.arg("--force");
