@@ -4,7 +4,10 @@ use super::*;
 
 /// The force history in `dir`'s `forces.csv`.
 pub(super) fn read_force_history(rc: &RadiationCase, dir: &Path) -> Result<ForceHistory> {
-    history_from_table(&NumericCsv::read(&dir.join("forces.csv"))?, rc)
+    Ok(history_from_table(
+        &NumericCsv::read(&dir.join("forces.csv"))?,
+        rc,
+    )?)
 }
 
 /// What [`simulate_job`] reports.

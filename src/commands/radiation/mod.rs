@@ -20,19 +20,21 @@ use crate::radiation_case::RadiationCase;
 use crate::runner::{RunPlan, Runner, SavedDriver};
 use coupling::energy_budget::{
     COMPRESSION_COLUMNS, DIFFUSION_HYDROSTATIC_COLUMN, DISSIPATION_COLUMNS, ENERGY_REGIONS_FILE,
-    EnergyBudget, energy_budget, region_columns,
+    energy_budget, region_columns,
 };
 use coupling::energy_regions::{REGIONS, section_region};
-use coupling::fourier::{ANALYSIS_REVISION, harmonic_amplitude};
+use coupling::fourier::ANALYSIS_REVISION;
+pub use coupling::job_record::{
+    JobReport, force_column, force_header, history_from_table, job_dir, wave_column, wave_readings,
+};
 use coupling::numeric_csv::NumericCsv;
-use coupling::{Coefficient, ForceHistory, ForcedMotion, Job, JobResult, RadiationRun};
+use coupling::{Coefficient, ForceHistory, ForcedMotion, Job, RadiationRun};
 use fluid_sph::Simulation;
 
 impl SavedDriver for ForcedMotion {}
 
 mod check;
 mod consistency;
-mod energy;
 mod estimate;
 mod job;
 mod parallel;
@@ -43,12 +45,11 @@ mod sweep;
 
 pub use check::*;
 pub use consistency::*;
-pub(crate) use energy::*;
 pub(crate) use estimate::*;
 pub use job::*;
 pub use parallel::*;
 use provenance::*;
-pub use report::*;
+use report::*;
 pub use rest::*;
 pub use sweep::*;
 
