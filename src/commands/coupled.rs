@@ -57,8 +57,10 @@ impl SavedDriver for SharedStructure {
         })
         .expect("the state serialises")
     }
-    fn load(&mut self, state: &[u8]) -> Result<()> {
-        let s: SavedState = serde_json::from_slice(state).context("coupled state in checkpoint")?;
+    fn load(&mut self, state: &[u8]) -> std::result::Result<(), coupling::CouplingError> {
+        let s: SavedState = serde_json::from_slice(state).map_err(|e| {
+            coupling::CouplingError::Io(format!("the coupled state in the checkpoint: {e}"))
+        })?;
         self.0.borrow_mut().set_state(s.q, s.qdot, s.accel, s.work);
         Ok(())
     }
@@ -442,32 +444,37 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<Coupled
         );
     }
     let shared = structure.clone();
-    let result = runner.run(&mut sim, &mut driver, &mut |info, _sim, rec| {
-        let s = shared.borrow();
-        if let Some(msg) = s.failure() {
-            bail!("{msg}");
-        }
-        let k = s.kinematics();
-        let f = s.last_forces();
-        let mut row = vec![info.time + info.dt];
-        for ((q, qd), fr) in k.q.iter().zip(&k.qdot).zip(f) {
-            row.extend([*q, *qd, *fr]);
-        }
-        let w = s.work();
-        row.extend([
-            s.energy(),
-            w.fluid,
-            w.weight,
-            w.external,
-            w.damping,
-            w.added_mass_correction,
-        ]);
-        if with_rest {
-            let t = info.time + info.dt;
-            row.extend((0..f.len()).map(|r| s.rest_force(r, t)));
-        }
-        rec.row(0, &row)
-    });
+    let result = crate::runner::run(
+        &mut runner,
+        &mut sim,
+        &mut driver,
+        &mut |info, _sim, rec| {
+            let s = shared.borrow();
+            if let Some(msg) = s.failure() {
+                bail!("{msg}");
+            }
+            let k = s.kinematics();
+            let f = s.last_forces();
+            let mut row = vec![info.time + info.dt];
+            for ((q, qd), fr) in k.q.iter().zip(&k.qdot).zip(f) {
+                row.extend([*q, *qd, *fr]);
+            }
+            let w = s.work();
+            row.extend([
+                s.energy(),
+                w.fluid,
+                w.weight,
+                w.external,
+                w.damping,
+                w.added_mass_correction,
+            ]);
+            if with_rest {
+                let t = info.time + info.dt;
+                row.extend((0..f.len()).map(|r| s.rest_force(r, t)));
+            }
+            Ok(rec.row(0, &row)?)
+        },
+    );
     result?;
     // analysis of the whole record
     let mut table = NumericCsv::read(&out.join("coupled.csv"))?;

@@ -68,7 +68,7 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<()> {
         );
     }
     let probe_dt = run.probe_interval;
-    let summary = runner.run(&mut sim, &mut driver, &mut |info, sim, rec| {
+    let summary = crate::runner::run(&mut runner, &mut sim, &mut driver, &mut |info, sim, rec| {
         if !with_probes {
             return Ok(());
         }

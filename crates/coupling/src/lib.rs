@@ -30,6 +30,7 @@ pub mod radiation_case;
 pub mod reference;
 pub mod reference_comparison;
 pub mod rest_force;
+pub mod runner;
 pub mod section_space;
 pub mod table;
 pub mod wamit;

@@ -140,7 +140,7 @@ pub(super) fn simulate_job(
         .as_ref()
         .map(|spec| crate::commands::phase_average::start(spec, run, dir, resume))
         .transpose()?;
-    let summary = runner.run(&mut sim, &mut driver, &mut |info, sim, rec| {
+    let summary = crate::runner::run(&mut runner, &mut sim, &mut driver, &mut |info, sim, rec| {
         if let Some(pa) = phase_average.as_mut() {
             crate::commands::phase_average::sample(
                 pa,

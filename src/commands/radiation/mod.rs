@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use crate::case::Case;
 use crate::commands::simulate::crossed;
 use crate::radiation_case::RadiationCase;
-use crate::runner::{RunPlan, Runner, SavedDriver};
+use crate::runner::{RunPlan, Runner};
 use coupling::energy_budget::{
     COMPRESSION_COLUMNS, DIFFUSION_HYDROSTATIC_COLUMN, DISSIPATION_COLUMNS, ENERGY_REGIONS_FILE,
     energy_budget, region_columns,
@@ -28,10 +28,8 @@ pub use coupling::job_record::{
     JobReport, force_column, force_header, history_from_table, job_dir, wave_column, wave_readings,
 };
 use coupling::numeric_csv::NumericCsv;
-use coupling::{Coefficient, ForceHistory, ForcedMotion, Job, RadiationRun};
+use coupling::{Coefficient, ForceHistory, Job, RadiationRun};
 use fluid_sph::Simulation;
-
-impl SavedDriver for ForcedMotion {}
 
 mod check;
 mod consistency;
