@@ -19,6 +19,7 @@ pub mod forcing;
 pub mod fourier;
 pub mod geometry;
 pub mod hydrostatics;
+pub mod job_analysis;
 pub mod job_record;
 pub mod job_store;
 pub mod modal;

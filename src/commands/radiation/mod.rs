@@ -20,13 +20,12 @@ use crate::radiation_case::RadiationCase;
 use crate::runner::{RunPlan, Runner};
 use coupling::energy_budget::{
     COMPRESSION_COLUMNS, DIFFUSION_HYDROSTATIC_COLUMN, DISSIPATION_COLUMNS, ENERGY_REGIONS_FILE,
-    energy_budget, region_columns,
+    region_columns,
 };
 use coupling::energy_regions::{REGIONS, section_region};
 use coupling::fourier::ANALYSIS_REVISION;
-pub use coupling::job_record::{
-    JobReport, force_column, force_header, history_from_table, job_dir, wave_column, wave_readings,
-};
+use coupling::job_analysis::{Simulated, analyse_job, hull_record, read_report, scheme_record};
+pub use coupling::job_record::{JobReport, force_header, history_from_table, job_dir, wave_column};
 use coupling::numeric_csv::NumericCsv;
 use coupling::{Coefficient, ForceHistory, Job, RadiationRun};
 use fluid_sph::Simulation;

@@ -186,5 +186,5 @@ pub(super) fn reanalyse_job(rc: &RadiationCase, job: &Job, out: &Path) -> Result
         let pa = crate::commands::phase_average::start(spec, &run, &dir, true)?;
         crate::commands::phase_average::write_outputs(&pa, &run.layout, &dir)?;
     }
-    analyse_job(rc, &run, out, sim, rest.as_ref())
+    Ok(analyse_job(rc, &run, out, sim, rest.as_ref())?)
 }

@@ -1,0 +1,171 @@
+//! The analysis of a simulated radiation job from the files in its folder: the force
+//! history (less a rest run's), the windowed Fourier analysis into A_rs and B_rs and
+//! `windows.csv`, the wave probes' readings, the energy budget, and `result.json`.
+
+use std::path::Path;
+
+use crate::CouplingError;
+use crate::energy_budget::energy_budget;
+use crate::fourier::ANALYSIS_REVISION;
+use crate::job_record::{JobReport, force_column, history_from_table, job_dir, wave_readings};
+use crate::numeric_csv::NumericCsv;
+use crate::radiation::{ForceHistory, Job, RadiationRun};
+use crate::radiation_case::RadiationCase;
+
+/// A record that does not serialise (it always does: numbers and strings).
+fn record_error(e: serde_json::Error) -> CouplingError {
+    CouplingError::Io(format!("the job's record: {e}"))
+}
+
+/// What a job's simulation reports to its analysis.
+pub struct Simulated {
+    /// Particles.
+    pub particles: usize,
+    /// Steps taken.
+    pub steps: u64,
+    /// Wall-clock seconds of the last invocation.
+    pub wall_seconds: f64,
+    /// [`scheme_record`] of the settings it ran with.
+    pub scheme: Option<serde_json::Value>,
+    /// The hull it ran with.
+    pub hull: Option<serde_json::Value>,
+}
+
+/// The scheme a job runs with as `result.json` records it: the case's `[fluid]`
+/// settings less the backend and its whole-step switch, which change how the same
+/// scheme is computed, not what (the GPU backend's tests hold it to the CPU's).
+pub fn scheme_record(rc: &RadiationCase) -> Result<serde_json::Value, CouplingError> {
+    let mut v = serde_json::to_value(&rc.scheme).map_err(record_error)?;
+    if let Some(o) = v.as_object_mut() {
+        o.remove("backend");
+        o.remove("gpu_whole_step");
+    }
+    Ok(v)
+}
+
+/// The hull a job runs with as `result.json` and a rest run's record keep it.
+pub fn hull_record(rc: &RadiationCase) -> Result<serde_json::Value, CouplingError> {
+    serde_json::to_value(rc.hull).map_err(record_error)
+}
+
+/// Analyses a simulated job from the files in its folder (`forces.csv`, `energy.csv`,
+/// `waves.csv`), less the rest run's force history where given, and writes
+/// `result.json`.
+pub fn analyse_job(
+    rc: &RadiationCase,
+    run: &RadiationRun,
+    out: &Path,
+    sim: Simulated,
+    rest: Option<&ForceHistory>,
+) -> Result<JobReport, CouplingError> {
+    let job = &run.job;
+    let dir = job_dir(out, job);
+    let names: Vec<String> = rc.modes.iter().map(|m| m.name.clone()).collect();
+    let probes: Vec<f64> = rc.spec.wave_probes.clone();
+    let force_table = NumericCsv::read(&dir.join("forces.csv"))?;
+    let mut history = history_from_table(&force_table, rc)?;
+    if let Some(rest) = rest {
+        history = crate::radiation::subtract_rest(&history, rest).map_err(|e| {
+            CouplingError::Analysis(format!(
+                "{}: subtracting {}: {e}",
+                job.folder(),
+                job.rest_folder()
+            ))
+        })?;
+    }
+    let (result, windows) = run.analyse(&history)?;
+    write_windows(&dir.join("windows.csv"), job, &windows)?;
+    let waves = if probes.is_empty() {
+        Vec::new()
+    } else {
+        wave_readings(run, rc, &dir, &probes)?
+    };
+    if !names.contains(&job.mode) {
+        return Err(CouplingError::Analysis(format!(
+            "the forced mode {} is not among the case's modes",
+            job.mode
+        )));
+    }
+    // every run writes energy.csv; jobs from before it was written have none
+    let energy = if dir.join("energy.csv").exists() {
+        let rest_dir = rest.map(|_| out.join(job.rest_folder()));
+        Some(energy_budget(
+            run,
+            &dir,
+            &force_table,
+            &force_column(&job.mode),
+            rest_dir.as_deref(),
+        )?)
+    } else {
+        None
+    };
+    let report = JobReport {
+        result,
+        waves,
+        particles: sim.particles,
+        steps: sim.steps,
+        wall_seconds: sim.wall_seconds,
+        energy,
+        rest_run: rest.is_some().then(|| job.rest_folder()),
+        analysis: ANALYSIS_REVISION,
+        scheme: sim.scheme,
+        hull: sim.hull,
+    };
+    fluid_sph::files::write_atomic(
+        &dir.join("result.json"),
+        serde_json::to_string_pretty(&report)
+            .map_err(record_error)?
+            .as_bytes(),
+    )?;
+    Ok(report)
+}
+
+/// A row of `windows.csv`.
+#[derive(serde::Serialize)]
+struct WindowRow<'a> {
+    mode_r: &'a str,
+    mode_s: &'a str,
+    omega: f64,
+    window_start: f64,
+    window_end: f64,
+    added_mass: f64,
+    damping: f64,
+}
+
+/// `windows.csv`: every one-period window's A and B for each force mode (the values
+/// whose mean and spread `coefficients.csv` gives), one row per window.
+pub fn write_windows(
+    path: &Path,
+    job: &Job,
+    windows: &[(String, crate::fourier::Windows)],
+) -> Result<(), CouplingError> {
+    let failed = |e: csv::Error| CouplingError::Io(format!("writing {}: {e}", path.display()));
+    let mut w = csv::Writer::from_path(path).map_err(failed)?;
+    let half = 0.5 * job.period();
+    for (mode_s, modes_windows) in windows {
+        for v in &modes_windows.values {
+            w.serialize(WindowRow {
+                mode_r: &job.mode,
+                mode_s,
+                omega: job.omega,
+                window_start: v.centre - half,
+                window_end: v.centre + half,
+                added_mass: v.added_mass,
+                damping: v.damping,
+            })
+            .map_err(failed)?;
+        }
+    }
+    w.flush()
+        .map_err(|e| CouplingError::Io(format!("writing {}: {e}", path.display())))?;
+    Ok(())
+}
+
+/// The report in a finished job's `result.json`.
+pub fn read_report(out: &Path, job: &Job) -> Result<JobReport, CouplingError> {
+    let p = job_dir(out, job).join("result.json");
+    let text = std::fs::read_to_string(&p)
+        .map_err(|e| CouplingError::Io(format!("reading {}: {e}", p.display())))?;
+    serde_json::from_str(&text)
+        .map_err(|e| CouplingError::Io(format!("parsing {}: {e}", p.display())))
+}
