@@ -170,57 +170,7 @@ pub const NEAR_FIELD_WARNING: f64 = 0.05;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{BoxHull, SectionShape};
-    use crate::radiation::RadiationSpec;
-    use modes::{DisplacementModel, Mode};
-
-    /// The default case's heaving rectangle (B/T = 2, native 2-D, mDBC at h = 2 dx) at
-    /// ω' = 0.8 and spacing `dx`, with wave probes at `probes` wavelengths and
-    /// amplitude `amplitude`.
-    fn rectangle(dx: f64, amplitude: f64, probes: &[f64]) -> RadiationCase {
-        let spec: RadiationSpec = serde_json::from_value(serde_json::json!({
-            "modes": ["heave"],
-            "frequencies": [2.5057],
-            "amplitude": amplitude,
-            "periods": 8,
-            "section_layers": 1,
-            "wave_probes": probes,
-            "tank": {
-                "depth": 5.0,
-                "wave_zone_wavelengths": 2.0,
-                "damping_zone_wavelengths": 1.0,
-                "half": false,
-                "layers": 4
-            }
-        }))
-        .expect("the default case's [radiation]");
-        let scheme = fluid_sph::SchemeSpec {
-            dimensions: Some(fluid_sph::Dimensions::Two),
-            h_coefficient: 2.0,
-            boundary: fluid_sph::BoundaryModel::Mdbc,
-            alpha: 0.0,
-            shifting: Some(2.0),
-            ..fluid_sph::SchemeSpec::with_dx(dx)
-        };
-        RadiationCase {
-            spec,
-            hull: BoxHull {
-                length: 1.0,
-                breadth: 2.0,
-                depth: 2.0,
-                draft: 1.0,
-                section: SectionShape::Box,
-                bilge_radius: 0.0,
-            },
-            scheme,
-            modes: vec![Mode::heave(1.0)],
-            kinematics: DisplacementModel::Vertical,
-            density: 1000.0,
-            name: "default".into(),
-            force_memory: false,
-            settings: vec![],
-        }
-    }
+    use crate::radiation_case::test_cases::rectangle;
 
     fn consistency(rc: &RadiationCase) -> (Vec<String>, Vec<String>) {
         let job = rc.jobs().remove(0);

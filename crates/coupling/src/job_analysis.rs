@@ -169,3 +169,54 @@ pub fn read_report(out: &Path, job: &Job) -> Result<JobReport, CouplingError> {
     serde_json::from_str(&text)
         .map_err(|e| CouplingError::Io(format!("parsing {}: {e}", p.display())))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::job_record::force_header;
+    use crate::radiation_case::test_cases::rectangle;
+
+    /// A force history made from known coefficients, F = F₀ − C q − A q̈ − B q̇ on the
+    /// job's own forced motion, written as a run writes `forces.csv`, analyses back to
+    /// A and B, writes `windows.csv` and a `result.json` that reads back as the report.
+    #[test]
+    fn a_synthetic_force_history_analyses_to_its_coefficients() {
+        let rc = rectangle(0.25, 0.1, &[]);
+        let job = rc.jobs().remove(0);
+        let run = rc.run_for(&job).expect("the job lays out");
+        let out =
+            std::env::temp_dir().join(format!("coupling-job-analysis-{}", std::process::id()));
+        let dir = job_dir(&out, &job);
+        std::fs::create_dir_all(&dir).unwrap();
+        let (a, b, f0) = (1650.0, 1700.0, 19_620.0);
+        let c = run.restoring[0];
+        let m = run.motion;
+        let dt = job.period() / 400.0;
+        let mut text = force_header(&rc).join(",") + "\n";
+        let mut t = 0.0;
+        while t <= run.duration {
+            let (q, qdot) = m.at(t);
+            // q̈ by central differences of the exact q̇
+            let qddot = (m.at(t + 1e-6).1 - m.at(t - 1e-6).1) / 2e-6;
+            let f = f0 - c * q - a * qddot - b * qdot;
+            text.push_str(&format!("{t:.10e},{q:.10e},{qdot:.10e},{f:.10e}\n"));
+            t += dt;
+        }
+        std::fs::write(dir.join("forces.csv"), text).unwrap();
+        let simulated = Simulated {
+            particles: 1,
+            steps: 1,
+            wall_seconds: 1.0,
+            scheme: Some(scheme_record(&rc).unwrap()),
+            hull: Some(hull_record(&rc).unwrap()),
+        };
+        let report = analyse_job(&rc, &run, &out, simulated, None).expect("it analyses");
+        let heave = report.heave().unwrap();
+        assert!((heave.added_mass / a - 1.0).abs() < 2e-3, "{heave:?}");
+        assert!((heave.damping / b - 1.0).abs() < 2e-3, "{heave:?}");
+        assert!(dir.join("windows.csv").exists());
+        assert_eq!(read_report(&out, &job).unwrap(), report);
+        assert!(report.energy.is_none(), "no energy.csv, no budget");
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+}
