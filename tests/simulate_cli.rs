@@ -281,7 +281,8 @@ fn bad_fluid_input_names_the_key() {
 
 /// The validations that build their own tank take `--set fluid.*` as a case's
 /// `[fluid]` table: a value out of range is refused by the scheme's own check, which
-/// names the key, before anything runs (dam break, standing wave, still water alike).
+/// names the key, before anything runs (dam break, standing wave, still water alike);
+/// those of a built-in case refuse an unknown key of it as a case file's.
 #[test]
 fn validations_refuse_a_scheme_setting_out_of_range_naming_it() {
     for (validation, setting, key) in [
@@ -315,6 +316,9 @@ fn validations_refuse_a_scheme_setting_out_of_range_naming_it() {
             "fluid.density_diffusion=lots",
             "density_diffusion",
         ),
+        // the validations of a built-in case change it as they would a case file
+        ("heave-rectangle", "fluid.dxx=0.1", "dxx"),
+        ("heave-decay", "coupled.durationn=1", "durationn"),
     ] {
         let err = common::refused(
             common::bin().args(["validate", validation, "--quiet", "--set", setting]),
