@@ -249,9 +249,13 @@ pub fn check(case: &Case) -> Result<()> {
     let nf = if p.spec.vacuum { 0 } else { nf };
     let n = nf + nw + nb;
     let mut rates = crate::commands::radiation::Rates::new(&p.scheme);
-    let rate = rates.of(l.space());
-    let e =
-        fluid_sph::cost::RunEstimate::new(&p.scheme, l.depth, n, p.spec.duration, rate.as_ref());
+    let e = fluid_sph::cost::RunEstimate::new(
+        &p.scheme,
+        l.depth,
+        n,
+        p.spec.duration,
+        rates.of(l.space()).as_ref(),
+    );
     let (c0, dt, steps) = (e.c0, e.dt, e.steps);
     println!(
         "{}: dx = {dx} m, h = {h:.4} m, c0 = {c0:.1} m/s, depth {:.2} m, tank {:.1} × {:.1} m; {nf} fluid and {} wall and body particles; dt ≈ {dt:.2e} s, {steps:.0} steps over {} s (release at {} s)",
@@ -273,21 +277,13 @@ pub fn check(case: &Case) -> Result<()> {
         );
     }
     println!(
-        "memory ≈ {:.1} MB{}",
+        "memory ≈ {:.1} MB, run time ≈ {}",
         e.memory / 1e6,
-        match (e.seconds, &rate) {
-            (Some(s), Some(r)) => format!(
-                ", run time ≈ {} at {}",
-                crate::progress::human_duration(s),
-                r.describe()
-            ),
-            _ => String::new(),
-        }
+        e.seconds
+            .map_or("unknown".into(), crate::progress::human_duration)
     );
-    if rate.is_none() {
-        for line in rates.describe() {
-            println!("{line}");
-        }
+    for line in rates.describe() {
+        println!("{line}");
     }
     println!("{:<8} {:>12} {:>12} {:>10}", "mode", "m_r", "k_r", "ω_dry");
     for (r, m) in p.st.modes.iter().enumerate() {
