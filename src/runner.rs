@@ -49,19 +49,25 @@ pub fn run(
     driver: &mut dyn SavedDriver,
     after_step: &mut dyn FnMut(&StepInfo, &mut Simulation, &mut Recorder) -> Result<()>,
 ) -> Result<RunSummary> {
-    let plan = runner.plan().clone();
+    let mut progress = progress_for(runner, sim);
+    runner.run(sim, driver, &mut progress, after_step)
+}
+
+/// The progress display of `runner`'s run of `sim`, after saying which backend runs it
+/// (where the plan shows progress).
+pub fn progress_for(runner: &Runner, sim: &Simulation) -> Progress {
+    let plan = runner.plan();
     if plan.progress {
         eprintln!("{}: {}", plan.label, sim.backend_name());
     }
-    let mut progress = Progress::new(
+    Progress::new(
         plan.progress,
         &plan.label,
         sim.time(),
         plan.end_time,
         sim.particles().len(),
     )
-    .with_status_file(runner.out());
-    runner.run(sim, driver, &mut progress, after_step)
+    .with_status_file(runner.out())
 }
 
 /// Says on stdout that the run in `label` goes on from its checkpoint, and from when:

@@ -1,77 +1,16 @@
-//! The phase-averaged flow of a section run (`[radiation.phase_average]`): the sums are
-//! kept in `phase_average.json` as the run goes, so a resumed run goes on with them,
-//! and at the end of the run `phase_average.csv`, one vorticity map per phase
+//! The phase-averaged flow's outputs (`[radiation.phase_average]`; its sums are kept
+//! as the run goes by `coupling::phase_average`): at the end of the run
+//! `phase_average.csv`, one vorticity map per phase
 //! (`phase_average/vorticity_<k>.png`) and, with 3 phases or more, maps of the
 //! vorticity's steady part and of its first harmonic's amplitude are written.
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
-use coupling::phase_average::{PhaseAverage, PhaseAverageSpec, VorticityParts};
-use coupling::{RadiationRun, SectionShape, TankLayout};
-use fluid_sph::Simulation;
+use anyhow::{Context, Result};
+use coupling::phase_average::{PhaseAverage, VorticityParts};
+use coupling::{SectionShape, TankLayout};
 
 use crate::plot::{FieldMap, write_field};
-
-/// The running sums, beside the job's checkpoint.
-pub const STATE: &str = "phase_average.json";
-
-/// The average to go on with: the sums of the run being resumed, or an empty one.
-pub fn start(
-    spec: &PhaseAverageSpec,
-    run: &RadiationRun,
-    dir: &Path,
-    resume: bool,
-) -> Result<PhaseAverage> {
-    let fresh = PhaseAverage::new(spec, &run.layout, run.motion.start, run.job.period());
-    let path = dir.join(STATE);
-    if !(resume && path.exists()) {
-        return Ok(fresh);
-    }
-    let text = std::fs::read_to_string(&path).with_context(|| path.display().to_string())?;
-    let kept: PhaseAverage =
-        serde_json::from_str(&text).with_context(|| path.display().to_string())?;
-    if kept.phases != fresh.phases
-        || kept.xs != fresh.xs
-        || kept.zs != fresh.zs
-        || kept.start != fresh.start
-        || kept.period != fresh.period
-    {
-        bail!(
-            "{}: the phase average was started on another grid or with other phases than \
-             [radiation.phase_average] now gives; restore the case's phase_average, or \
-             remove the job's folder to run it again",
-            path.display()
-        );
-    }
-    Ok(kept)
-}
-
-/// Takes a sample if the step from `t0` to `t1` crossed a phase instant inside the
-/// steady window, and saves the sums; says whether it did.
-pub fn sample(
-    pa: &mut PhaseAverage,
-    sim: &Simulation,
-    t0: f64,
-    t1: f64,
-    steady: (f64, f64),
-    dir: &Path,
-) -> Result<bool> {
-    if t1 < steady.0 || t1 > steady.1 {
-        return Ok(false);
-    }
-    let Some(phase) = pa.phase_crossed(t0, t1) else {
-        return Ok(false);
-    };
-    let velocities = sim
-        .snapshot()
-        .velocities_at(&sim.constants.kernel, &pa.points());
-    pa.add(phase, t1, &velocities);
-    let path = dir.join(STATE);
-    std::fs::write(&path, serde_json::to_string(pa)?)
-        .with_context(|| path.display().to_string())?;
-    Ok(true)
-}
 
 /// One row of `phase_average.csv`.
 #[derive(serde::Serialize)]

@@ -7,12 +7,8 @@ use anyhow::Result;
 
 use crate::case::Case;
 use crate::runner::{RunPlan, Runner};
+use coupling::runner::crossed;
 use fluid_sph::{AtRest, Simulation};
-
-/// True when a sampling instant k·interval lies in (t0, t1].
-pub fn crossed(t0: f64, t1: f64, interval: f64) -> bool {
-    (t1 / interval + 1e-9).floor() > (t0 / interval + 1e-9).floor()
-}
 
 /// Runs the case into `out`.
 pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<()> {

@@ -28,6 +28,7 @@ pub mod pair_checks;
 pub mod phase_average;
 pub mod radiation;
 pub mod radiation_case;
+pub mod radiation_job;
 pub mod reference;
 pub mod reference_comparison;
 pub mod rest_force;

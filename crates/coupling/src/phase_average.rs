@@ -8,6 +8,8 @@
 //! Phase k of N is the instant ω(t − t_s) = 2πk/N after the motion's start t_s: k = 0
 //! is q = 0 moving up, k = N/4 the top of the stroke.
 
+use std::path::Path;
+
 use serde::{Deserialize, Serialize};
 
 use crate::CouplingError;
@@ -248,6 +250,70 @@ impl PhaseAverage {
                 Some(du_dz - dw_dx)
             })
             .collect()
+    }
+}
+
+/// The running sums' file, beside the job's checkpoint, so a resumed run goes on with
+/// the samples it had.
+pub const STATE: &str = "phase_average.json";
+
+impl PhaseAverage {
+    /// The average a run in `dir` goes on with: with `resume`, the sums kept in its
+    /// [`STATE`] file (refused where they were taken on another grid or with other
+    /// phases than `spec` now gives), else `fresh`.
+    pub fn resume_or(fresh: Self, dir: &Path, resume: bool) -> Result<Self, CouplingError> {
+        let path = dir.join(STATE);
+        if !(resume && path.exists()) {
+            return Ok(fresh);
+        }
+        let io = |e: &dyn std::fmt::Display| CouplingError::Io(format!("{}: {e}", path.display()));
+        let text = std::fs::read_to_string(&path).map_err(|e| io(&e))?;
+        let kept: PhaseAverage = serde_json::from_str(&text).map_err(|e| io(&e))?;
+        if kept.phases != fresh.phases
+            || kept.xs != fresh.xs
+            || kept.zs != fresh.zs
+            || kept.start != fresh.start
+            || kept.period != fresh.period
+        {
+            return Err(CouplingError::invalid(
+                "radiation.phase_average",
+                format!(
+                    "{}: the phase average was started on another grid or with other phases \
+                     than [radiation.phase_average] now gives; restore the case's \
+                     phase_average, or remove the job's folder to run it again",
+                    path.display()
+                ),
+            ));
+        }
+        Ok(kept)
+    }
+
+    /// Takes a sample of `sim`'s velocities if the step from `t0` to `t1` crossed a
+    /// phase instant inside the steady window, and saves the sums into `dir`; says
+    /// whether it did.
+    pub fn sample(
+        &mut self,
+        sim: &fluid_sph::Simulation,
+        (t0, t1): (f64, f64),
+        steady: (f64, f64),
+        dir: &Path,
+    ) -> Result<bool, CouplingError> {
+        if t1 < steady.0 || t1 > steady.1 {
+            return Ok(false);
+        }
+        let Some(phase) = self.phase_crossed(t0, t1) else {
+            return Ok(false);
+        };
+        let velocities = sim
+            .snapshot()
+            .velocities_at(&sim.constants.kernel, &self.points());
+        self.add(phase, t1, &velocities);
+        let path = dir.join(STATE);
+        let text = serde_json::to_string(self)
+            .map_err(|e| CouplingError::Io(format!("{}: {e}", path.display())))?;
+        std::fs::write(&path, text)
+            .map_err(|e| CouplingError::Io(format!("{}: {e}", path.display())))?;
+        Ok(true)
     }
 }
 

@@ -340,6 +340,12 @@ impl Runner {
     }
 }
 
+/// True when a sampling instant k·interval lies in (t0, t1]: a step from t0 to t1
+/// takes the sample of a series recorded every `interval` seconds.
+pub fn crossed(t0: f64, t1: f64, interval: f64) -> bool {
+    (t1 / interval + 1e-9).floor() > (t0 / interval + 1e-9).floor()
+}
+
 /// A message on one line, for the progress file.
 fn one_line(message: &str) -> String {
     message.lines().collect::<Vec<_>>().join("; ")

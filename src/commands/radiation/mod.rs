@@ -15,20 +15,13 @@ use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 
 use crate::case::Case;
-use crate::commands::simulate::crossed;
 use crate::radiation_case::RadiationCase;
-use crate::runner::{RunPlan, Runner};
-use coupling::energy_budget::{
-    COMPRESSION_COLUMNS, DIFFUSION_HYDROSTATIC_COLUMN, DISSIPATION_COLUMNS, ENERGY_REGIONS_FILE,
-    region_columns,
-};
-use coupling::energy_regions::{REGIONS, section_region};
+use coupling::energy_regions::REGIONS;
 use coupling::fourier::ANALYSIS_REVISION;
 use coupling::job_analysis::{Simulated, analyse_job, hull_record, read_report, scheme_record};
-pub use coupling::job_record::{JobReport, force_header, history_from_table, job_dir, wave_column};
+pub use coupling::job_record::{JobReport, force_header, history_from_table, job_dir};
 use coupling::numeric_csv::NumericCsv;
 use coupling::{Coefficient, ForceHistory, Job, RadiationRun};
-use fluid_sph::Simulation;
 
 mod check;
 mod consistency;

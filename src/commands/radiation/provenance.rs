@@ -181,9 +181,11 @@ pub(super) fn reanalyse_job(rc: &RadiationCase, job: &Job, out: &Path) -> Result
     // the phase average's files again from its sums, if the job kept one
     let dir = job_dir(out, job);
     if let Some(spec) = &rc.spec.phase_average
-        && dir.join(crate::commands::phase_average::STATE).exists()
+        && dir.join(coupling::phase_average::STATE).exists()
     {
-        let pa = crate::commands::phase_average::start(spec, &run, &dir, true)?;
+        use coupling::phase_average::PhaseAverage;
+        let fresh = PhaseAverage::new(spec, &run.layout, run.motion.start, job.period());
+        let pa = PhaseAverage::resume_or(fresh, &dir, true)?;
         crate::commands::phase_average::write_outputs(&pa, &run.layout, &dir)?;
     }
     Ok(analyse_job(rc, &run, out, sim, rest.as_ref())?)
