@@ -7,8 +7,10 @@ use std::path::Path;
 use crate::CouplingError;
 use crate::energy_budget::energy_budget;
 use crate::fourier::ANALYSIS_REVISION;
+use crate::geometry::BoxHull;
 use crate::job_record::{JobReport, force_column, history_from_table, job_dir, wave_readings};
 use crate::numeric_csv::NumericCsv;
+use crate::provenance::SchemeRecord;
 use crate::radiation::{ForceHistory, Job, RadiationRun};
 use crate::radiation_case::RadiationCase;
 
@@ -26,26 +28,15 @@ pub struct Simulated {
     /// Wall-clock seconds of the last invocation.
     pub wall_seconds: f64,
     /// [`scheme_record`] of the settings it ran with.
-    pub scheme: Option<serde_json::Value>,
+    pub scheme: Option<SchemeRecord>,
     /// The hull it ran with.
-    pub hull: Option<serde_json::Value>,
+    pub hull: Option<BoxHull>,
 }
 
-/// The scheme a job runs with as `result.json` records it: the case's `[fluid]`
-/// settings less the backend and its whole-step switch, which change how the same
-/// scheme is computed, not what (the GPU backend's tests hold it to the CPU's).
-pub fn scheme_record(rc: &RadiationCase) -> Result<serde_json::Value, CouplingError> {
-    let mut v = serde_json::to_value(&rc.scheme).map_err(record_error)?;
-    if let Some(o) = v.as_object_mut() {
-        o.remove("backend");
-        o.remove("gpu_whole_step");
-    }
-    Ok(v)
-}
-
-/// The hull a job runs with as `result.json` and a rest run's record keep it.
-pub fn hull_record(rc: &RadiationCase) -> Result<serde_json::Value, CouplingError> {
-    serde_json::to_value(rc.hull).map_err(record_error)
+/// The scheme a job runs with as `result.json` records it
+/// ([`crate::provenance::SchemeRecord`]).
+pub fn scheme_record(rc: &RadiationCase) -> SchemeRecord {
+    SchemeRecord::of(&rc.scheme)
 }
 
 /// Analyses a simulated job from the files in its folder (`forces.csv`, `energy.csv`,
@@ -207,8 +198,8 @@ mod tests {
             particles: 1,
             steps: 1,
             wall_seconds: 1.0,
-            scheme: Some(scheme_record(&rc).unwrap()),
-            hull: Some(hull_record(&rc).unwrap()),
+            scheme: Some(scheme_record(&rc)),
+            hull: Some(rc.hull),
         };
         let report = analyse_job(&rc, &run, &out, simulated, None).expect("it analyses");
         let heave = report.heave().unwrap();

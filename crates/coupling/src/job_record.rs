@@ -56,12 +56,12 @@ pub struct JobReport {
     /// written before they were recorded): a sweep refuses to collect a job whose
     /// scheme the case has since changed.
     #[serde(default)]
-    pub scheme: Option<serde_json::Value>,
+    pub scheme: Option<crate::provenance::SchemeRecord>,
     /// The `[hull]` the job ran with (absent in results written before it was
     /// recorded): a sweep refuses to collect a job whose hull the case has since
     /// changed (its breadth, section or bilge radius, say).
     #[serde(default)]
-    pub hull: Option<serde_json::Value>,
+    pub hull: Option<crate::geometry::BoxHull>,
 }
 
 impl JobReport {

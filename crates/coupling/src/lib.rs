@@ -26,6 +26,7 @@ pub mod modal;
 pub mod numeric_csv;
 pub mod pair_checks;
 pub mod phase_average;
+pub mod provenance;
 pub mod radiation;
 pub mod radiation_case;
 pub mod radiation_job;

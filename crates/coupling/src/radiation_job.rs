@@ -16,7 +16,7 @@ use crate::energy_budget::{
 };
 use crate::energy_regions::{REGIONS, section_region};
 use crate::forcing::ForcedMotion;
-use crate::job_analysis::{Simulated, hull_record, scheme_record};
+use crate::job_analysis::{Simulated, scheme_record};
 use crate::job_record::{force_header, wave_column};
 use crate::phase_average::PhaseAverage;
 use crate::radiation::RadiationRun;
@@ -251,8 +251,8 @@ impl<'a> JobSimulation<'a> {
             particles: sim.particles().len(),
             steps: sim.steps(),
             wall_seconds: summary.wall_seconds,
-            scheme: Some(scheme_record(rc)?),
-            hull: Some(hull_record(rc)?),
+            scheme: Some(scheme_record(rc)),
+            hull: Some(rc.hull),
         };
         Ok((simulated, phase_average))
     }

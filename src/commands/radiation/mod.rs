@@ -18,8 +18,8 @@ use crate::case::Case;
 use crate::radiation_case::RadiationCase;
 use coupling::energy_regions::REGIONS;
 use coupling::fourier::ANALYSIS_REVISION;
-use coupling::job_analysis::{Simulated, analyse_job, hull_record, read_report, scheme_record};
-pub use coupling::job_record::{JobReport, force_header, history_from_table, job_dir};
+use coupling::job_analysis::{Simulated, analyse_job, read_report, scheme_record};
+pub use coupling::job_record::{JobReport, history_from_table, job_dir};
 use coupling::numeric_csv::NumericCsv;
 use coupling::{Coefficient, ForceHistory, Job, RadiationRun};
 
@@ -88,8 +88,8 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let record = RestDone {
             job: heave.at_rest(),
-            scheme: scheme_record(&rc).unwrap(),
-            hull: Some(hull_record(&rc).unwrap()),
+            scheme: scheme_record(&rc),
+            hull: Some(rc.hull),
         };
         std::fs::write(
             dir.join(REST_DONE),
@@ -104,26 +104,6 @@ mod tests {
         let e = check_rest_run(&deeper, &job, &out).unwrap_err().to_string();
         assert!(e.contains("tank.depth = 15"), "{e}");
         std::fs::remove_dir_all(&out).ok();
-    }
-
-    /// A finished job's record read back from `result.json` must compare equal to the
-    /// case that wrote it, or `sweep` refuses its own finished jobs: dx = draft/3 of the
-    /// coarse barge (1.8583333333333334) read back as 1.8583333333333336 before
-    /// serde_json's `float_roundtrip` parsing was turned on.
-    #[test]
-    fn a_recorded_scheme_reads_back_equal_to_the_case() {
-        let scheme = fluid_sph::SchemeSpec::with_dx(5.575 / 3.0);
-        let now = serde_json::to_value(&scheme).unwrap();
-        let text = serde_json::to_string_pretty(&now).unwrap();
-        let then: serde_json::Value = serde_json::from_str(&text).unwrap();
-        assert_eq!(first_difference(&then, &now, "fluid"), None);
-        // and a real change is still seen, by its key
-        let mut changed = scheme.clone();
-        changed.dx = f64::from_bits(scheme.dx.to_bits() + 1);
-        let (key, _, _) =
-            first_difference(&then, &serde_json::to_value(&changed).unwrap(), "fluid")
-                .expect("a one-ulp change of dx is a change");
-        assert_eq!(key, "fluid.dx");
     }
 
     /// The coarse barges (three spacings over the draft) are warned of, the default

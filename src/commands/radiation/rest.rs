@@ -1,6 +1,7 @@
 //! The rest run of a frequency: the tank with the body at rest, once per frequency, whose forces the forced jobs subtract.
 
 use super::*;
+use coupling::provenance::{SchemeRecord, settings_change};
 
 /// Marker written into a rest run's folder once it has run to its end: a [`RestDone`]
 /// (a bare duration in folders written before that was recorded).
@@ -11,9 +12,9 @@ pub(super) const REST_DONE: &str = "rest.done";
 #[derive(Debug, Serialize, Deserialize)]
 pub(super) struct RestDone {
     pub(super) job: Job,
-    pub(super) scheme: serde_json::Value,
+    pub(super) scheme: SchemeRecord,
     #[serde(default)]
-    pub(super) hull: Option<serde_json::Value>,
+    pub(super) hull: Option<coupling::BoxHull>,
 }
 
 /// Refuses the finished rest run of `job`'s frequency in `out` where it ran another
@@ -27,12 +28,12 @@ pub(super) fn check_rest_run(rc: &RadiationCase, job: &Job, out: &Path) -> Resul
     if let Ok(mut was) = serde_json::from_str::<RestDone>(&text) {
         let rest = job.at_rest();
         was.job.mode.clone_from(&rest.mode);
-        if let Some((key, then, now)) =
+        if let Some(change) =
             settings_change(rc, &was.job, &rest, Some(&was.scheme), was.hull.as_ref())?
         {
             bail!(
-                "{} in {} ran with {key} = {then} where the case now gives {now}; remove \
-                 that folder to run it again, or give the changed case another --out",
+                "{} in {} {change}; remove that folder to run it again, or give the changed \
+                 case another --out",
                 job.rest_folder(),
                 out.display()
             );
@@ -69,8 +70,8 @@ pub fn ensure_rest_run(
         simulate_job(rc, &run, &dir, resume, quiet)?;
         let record = RestDone {
             job: rest,
-            scheme: scheme_record(rc)?,
-            hull: Some(hull_record(rc)?),
+            scheme: scheme_record(rc),
+            hull: Some(rc.hull),
         };
         fluid_sph::files::write_atomic(&done, serde_json::to_string_pretty(&record)?.as_bytes())?;
     }
