@@ -105,15 +105,17 @@ fn verdict(text: &str, dir: &std::path::Path) -> Option<String> {
     } else if case.fluid.is_none() {
         crate::dry_modes::analyse(&case).map(|_| ())
     } else {
-        case.fluid().and_then(|scheme| {
-            let tables = case.fluid_tables();
-            let n = tables.estimated_particles(scheme.dx);
-            // a set-up of more than a million particles is what the memory guard is for
-            if n.is_nan() || n >= 1e6 {
-                return Ok(());
-            }
-            tables.setup(scheme, &case.base_dir()).map(|_| ())
-        })
+        case.fluid()
+            .and_then(|scheme| {
+                let tables = case.fluid_tables();
+                let n = tables.estimated_particles(scheme.dx);
+                // a set-up of more than a million particles is what the memory guard is for
+                if n.is_nan() || n >= 1e6 {
+                    return Ok(());
+                }
+                tables.setup(scheme, &case.base_dir()).map(|_| ())
+            })
+            .map_err(anyhow::Error::from)
     };
     result.err().map(|e| format!("{e:#}"))
 }

@@ -7,6 +7,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bilge;
+pub mod case;
 pub mod consistency;
 pub mod convergence;
 pub mod coupled;
@@ -62,6 +63,10 @@ pub enum CouplingError {
     /// Files.
     #[error("{0}")]
     Io(String),
+    /// A case file: a table or key missing or out of range, a file it names that does
+    /// not read; the message names it.
+    #[error("{0}")]
+    Case(String),
     /// From the fluid solver.
     #[error(transparent)]
     Fluid(#[from] fluid_sph::SphError),

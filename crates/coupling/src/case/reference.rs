@@ -22,9 +22,9 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
-use coupling::Coefficient;
-use coupling::table::ReferenceRow;
+use super::errors::{Context, Result, bail};
+use crate::Coefficient;
+use crate::table::ReferenceRow;
 use serde::Deserialize;
 
 use super::Case;
@@ -144,7 +144,7 @@ impl ReferenceDepth {
                 }
             }
             ReferenceDepth::Deep => {
-                let k = coupling::dispersion::wave_number(j.omega, j.depth, gravity);
+                let k = crate::dispersion::wave_number(j.omega, j.depth, gravity);
                 let t = (k * j.depth).tanh();
                 if t < DEEP_WATER_TANH {
                     // tanh(kd) = 0.99 where ω² = 0.99 g k
@@ -249,7 +249,7 @@ impl ReferenceSpec {
     pub fn load(
         &self,
         case: &Case,
-        wm: &[coupling::wamit::WamitMode],
+        wm: &[crate::wamit::WamitMode],
         density: f64,
         jobs: &[JobDepth],
     ) -> Result<LoadedReference> {
@@ -261,7 +261,7 @@ impl ReferenceSpec {
                 let (rows, checked_keys, depth, by_row) = std::fs::read_to_string(&full)
                     .with_context(|| format!("{}", full.display()))
                     .and_then(|text| {
-                        let rows = coupling::table::parse_csv(&text, &full.display().to_string())?;
+                        let rows = crate::table::parse_csv(&text, &full.display().to_string())?;
                         let (keys, depth) = match parse_record(&text, &full)? {
                             Some(mut record) => {
                                 let depth = take_depth(&mut record)?;
@@ -283,7 +283,7 @@ impl ReferenceSpec {
             }
             (None, Some(p), None) => Ok(LoadedReference {
                 path: p.clone(),
-                rows: coupling::wamit::read(&base.join(p), wm, density)
+                rows: crate::wamit::read(&base.join(p), wm, density)
                     .with_context(|| format!("reference.wamit = \"{}\"", p.display()))?,
                 checked_keys: Vec::new(),
                 depth: None,
@@ -313,10 +313,10 @@ impl ReferenceSpec {
 fn load_dataset(
     path: &Path,
     case: &Case,
-    wm: &[coupling::wamit::WamitMode],
+    wm: &[crate::wamit::WamitMode],
     jobs: &[JobDepth],
 ) -> Result<(Vec<Coefficient>, usize)> {
-    let read = coupling::dataset::read_netcdf(path, wm)?;
+    let read = crate::dataset::read_netcdf(path, wm)?;
     let water = case.water()?;
     for (name, its, have, case_value) in [
         ("water.density", "rho", read.density, water.density),
@@ -343,7 +343,7 @@ fn load_dataset(
     }
     let mut by_row = 0;
     for j in jobs {
-        use coupling::dataset::DatasetDepth;
+        use crate::dataset::DatasetDepth;
         let (d, source) = match &read.depth {
             DatasetDepth::Unknown => continue,
             DatasetDepth::Uniform(d) => (*d, DepthSource::DatasetScalar),
@@ -422,10 +422,10 @@ fn take_depth(record: &mut toml::Table) -> Result<Option<ReferenceDepth>> {
 /// Numbers agree to a relative 1e-6.
 fn check_record(record: &toml::Table, case: &Case) -> Result<Vec<String>> {
     let hull = match &case.hull {
-        Some(h) => toml::Value::try_from(h)?,
+        Some(h) => toml::Value::try_from(h).context("the case's [hull]")?,
         None => toml::Value::Table(toml::Table::new()),
     };
-    let water = toml::Value::try_from(case.water()?)?;
+    let water = toml::Value::try_from(case.water()?).context("the case's [water]")?;
     let mut keys = Vec::new();
     for (table, entries) in record {
         let case_table = match table.as_str() {
@@ -542,7 +542,7 @@ mod tests {
     }
 
     fn rows(text: &str) -> Vec<ReferenceRow> {
-        coupling::table::parse_csv(text, "test.csv").unwrap()
+        crate::table::parse_csv(text, "test.csv").unwrap()
     }
 
     #[test]
@@ -611,7 +611,7 @@ mod tests {
             let text = format!(
                 "mode_r,mode_s,omega,added_mass,damping,depth\nheave,heave,0.6,1,1,{bad}\n"
             );
-            let e = coupling::table::parse_csv(&text, "test.csv").unwrap_err();
+            let e = crate::table::parse_csv(&text, "test.csv").unwrap_err();
             assert!(format!("{e}").contains("test.csv row 1"), "{bad}: {e}");
         }
     }
@@ -655,7 +655,7 @@ mod tests {
             .unwrap()
             .parse()
             .unwrap();
-        let k = coupling::dispersion::wave_number(1.8793, least, g);
+        let k = crate::dispersion::wave_number(1.8793, least, g);
         assert!(((k * least).tanh() - DEEP_WATER_TANH).abs() < 1e-3, "{e}");
         // a finite depth must be the job's
         check_depths(&[], Some(finite), &[job(1.6, 15.0), job(2.0, 15.0)], g).unwrap();

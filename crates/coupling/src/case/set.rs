@@ -3,7 +3,7 @@
 //! parameter without a copy per value (`--set fluid.dx=0.125`,
 //! `--set radiation.frequencies=[1.2,1.6]`, `--set fluid.boundary=mdbc`).
 
-use anyhow::{Context, Result, bail};
+use super::errors::{Context, Result, bail, case_error};
 
 use super::Case;
 
@@ -24,7 +24,7 @@ impl std::fmt::Display for Setting {
 }
 
 impl std::str::FromStr for Setting {
-    type Err = anyhow::Error;
+    type Err = crate::CouplingError;
 
     fn from_str(s: &str) -> Result<Self> {
         let Some((key, value)) = s.split_once('=') else {
@@ -53,7 +53,7 @@ impl std::str::FromStr for Setting {
 /// `text` (a case file's) with `settings` applied, in order; a table on the way to a
 /// key is made where the file has none.
 pub fn apply_to_text(text: &str, settings: &[Setting]) -> Result<String> {
-    let mut root: toml::Table = toml::from_str(text).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let mut root: toml::Table = toml::from_str(text).map_err(|e| case_error!("{e}"))?;
     apply_to_table(&mut root, settings)?;
     toml::to_string(&root).context("the case with --set applied")
 }
@@ -132,7 +132,7 @@ pub fn apply_to_scheme(
     let fluid = root.remove("fluid").context("the [fluid] table")?;
     let changed: fluid_sph::SchemeSpec = fluid
         .try_into()
-        .map_err(|e: toml::de::Error| anyhow::anyhow!("{}", e.message()))
+        .map_err(|e: toml::de::Error| case_error!("{}", e.message()))
         .with_context(|| format!("[fluid] with --set {}", named(settings)))?;
     changed
         .validate()
@@ -187,8 +187,9 @@ mod tests {
 
     #[test]
     fn a_setting_changes_the_case_and_an_unknown_key_is_named() {
-        let text = crate::builtin::DEFAULT_CASE;
-        let case = crate::builtin::parse(text, "default.toml").unwrap();
+        let text = include_str!("../../../../cases/default.toml");
+        let mut case = Case::parse(text).unwrap();
+        case.path = Some("default.toml".into());
         let changed = case
             .with_settings(&[set("fluid.dx=0.125"), set("radiation.tank.depth=6")])
             .unwrap();

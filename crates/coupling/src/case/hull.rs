@@ -1,6 +1,6 @@
 //! `[hull]` and `[water]`.
 
-use anyhow::{Result, bail};
+use super::errors::{Result, bail};
 use serde::{Deserialize, Serialize};
 
 /// `[hull]`: a box hull (the paper's Table 1 barge is L 120, B 14, D 11.15, T 5.575 m).
@@ -19,7 +19,7 @@ pub struct HullSpec {
     /// T: centred on the waterline with T = B/2, or submerged with T ≥ B + 2 dx, when
     /// the deck check does not apply) ["box"].
     #[serde(default)]
-    pub section: coupling::SectionShape,
+    pub section: crate::SectionShape,
     /// Radius of the box section's two bilges, its rounded lower corners (m; 2-D
     /// section runs only, at most B/2 and T) [0: sharp corners].
     #[serde(default)]
@@ -56,8 +56,8 @@ impl HullSpec {
     }
 
     /// The particulars as the coupling crate's box hull.
-    pub fn to_box_hull(&self) -> coupling::BoxHull {
-        coupling::BoxHull {
+    pub fn to_box_hull(&self) -> crate::BoxHull {
+        crate::BoxHull {
             length: self.length,
             breadth: self.breadth,
             depth: self.depth,

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use super::errors::{Context, Result, bail, case_error};
 use serde::{Deserialize, Serialize};
 
 use fluid_sph::probes::{PressureProbe, SurfaceGauge};
@@ -154,7 +154,7 @@ fn read_particle_file(path: &Path, mass: f64) -> Result<Particles> {
         bytes
     };
     read_particles_csv(std::io::BufReader::new(&text[..]), mass)
-        .map_err(|e| anyhow::anyhow!("particles.csv: {e}"))
+        .map_err(|e| case_error!("particles.csv: {e}"))
 }
 
 impl FluidTables {
@@ -176,14 +176,14 @@ impl FluidTables {
     }
 
     pub fn setup(&self, scheme: &SchemeSpec, base: &Path) -> Result<Setup> {
-        scheme.validate().map_err(anyhow::Error::from)?;
+        scheme.validate().map_err(crate::CouplingError::from)?;
         for (i, c) in self.conditions.iter().enumerate() {
             c.validate(&format!("conditions[{i}]"))
-                .map_err(anyhow::Error::from)?;
+                .map_err(crate::CouplingError::from)?;
         }
         for (i, d) in self.damping.iter().enumerate() {
             d.validate(&format!("damping[{i}]"))
-                .map_err(anyhow::Error::from)?;
+                .map_err(crate::CouplingError::from)?;
         }
         let dx = scheme.dx;
         for (i, b) in self.blocks.iter().enumerate() {

@@ -1,6 +1,6 @@
 //! `[modes]`: which dry modes, their normalisation, polynomial fits and kinematics.
 
-use anyhow::{Result, bail};
+use super::errors::{Result, bail};
 use serde::{Deserialize, Serialize};
 
 use super::HullSpec;
