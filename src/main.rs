@@ -6,10 +6,8 @@ mod case;
 mod cli;
 mod coefficient_plots;
 mod commands;
-mod dry_modes;
 mod plot;
 mod progress;
-mod radiation_case;
 mod runner;
 
 use std::path::PathBuf;

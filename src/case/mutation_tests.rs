@@ -103,7 +103,9 @@ fn verdict(text: &str, dir: &std::path::Path) -> Option<String> {
     } else if case.coupled.is_some() {
         crate::commands::coupled::check(&case)
     } else if case.fluid.is_none() {
-        crate::dry_modes::analyse(&case).map(|_| ())
+        coupling::dry_modes::analyse(&case)
+            .map(|_| ())
+            .map_err(anyhow::Error::from)
     } else {
         case.fluid()
             .and_then(|scheme| {

@@ -39,7 +39,7 @@ fn time_one(
         .context("the default case has [fluid]")?;
     fluid.dx = draft / resolution as f64;
     fluid.dimensions = Some(dimensions);
-    let rc = crate::radiation_case::from_case(&case)?;
+    let rc = coupling::radiation_case::from_case(&case)?;
     let job = rc
         .jobs()
         .into_iter()

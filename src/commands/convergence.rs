@@ -174,7 +174,7 @@ pub fn run(cases: Vec<StudyCase>, study: &Study) -> Result<()> {
             }
             let reference = match &case.reference {
                 Some(_) => {
-                    let rc = crate::radiation_case::from_case(&case)?;
+                    let rc = coupling::radiation_case::from_case(&case)?;
                     crate::commands::radiation::reference_rows(&case, &rc)?
                 }
                 None => Vec::new(),

@@ -12,10 +12,10 @@ use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 
 use crate::case::Case;
-use crate::dry_modes::analyse;
 use crate::plot::{Chart, Series, Style, write_chart};
 use crate::runner::{RunPlan, Runner, SavedDriver};
 use coupling::coupled::{Decay, decay};
+use coupling::dry_modes::analyse;
 use coupling::modal::Work;
 use coupling::numeric_csv::NumericCsv;
 use coupling::{CoupledSpec, ModalDof, ModalStructure, TankLayout};

@@ -6,8 +6,8 @@ use std::path::Path;
 use anyhow::{Context, Result};
 
 use crate::case::Case;
-use crate::dry_modes::{CaseModes, analyse};
 use crate::plot::{Chart, Series, Style, write_chart};
+use coupling::dry_modes::{CaseModes, analyse};
 
 /// Grid points of `modes.csv`.
 const CSV_POINTS: usize = 241;

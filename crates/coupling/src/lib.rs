@@ -14,6 +14,7 @@ pub mod coupled;
 pub mod dataset;
 pub mod decay_check;
 pub mod dispersion;
+pub mod dry_modes;
 pub mod energy_budget;
 pub mod energy_regions;
 pub mod forcing;

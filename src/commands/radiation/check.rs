@@ -106,7 +106,7 @@ pub(super) fn describe_coarse_draft(draft: f64, dx: f64) -> Option<String> {
 /// `hydroelastic check <case>`: the derived parameters of every job, and the case's
 /// inconsistencies as errors.
 pub fn check(case: &Case) -> Result<()> {
-    let rc = crate::radiation_case::from_case(case)?;
+    let rc = coupling::radiation_case::from_case(case)?;
     if let Some(d) = &case.description {
         println!("{d}");
     }

@@ -23,7 +23,7 @@ pub(super) fn job_consistency(
 /// anything: the jobs' problems (all of them, or the one job `only` names) and a
 /// reference table that does not belong to the case.
 pub fn refuse_inconsistent(case: &Case, only: Option<(&str, f64)>) -> Result<()> {
-    let rc = crate::radiation_case::from_case(case)?;
+    let rc = coupling::radiation_case::from_case(case)?;
     let mut problems: Vec<String> = draft_problem(&rc).into_iter().collect();
     for job in rc.jobs() {
         if only.is_some_and(|(m, w)| m != job.mode || (w - job.omega).abs() > 1e-9) {

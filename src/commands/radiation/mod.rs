@@ -15,12 +15,12 @@ use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 
 use crate::case::Case;
-use crate::radiation_case::RadiationCase;
 use coupling::energy_regions::REGIONS;
 use coupling::fourier::ANALYSIS_REVISION;
 use coupling::job_analysis::{Simulated, analyse_job, read_report, scheme_record};
 pub use coupling::job_record::{JobReport, history_from_table, job_dir};
 use coupling::numeric_csv::NumericCsv;
+use coupling::radiation_case::RadiationCase;
 use coupling::{Coefficient, ForceHistory, Job, RadiationRun};
 
 mod check;
@@ -76,7 +76,7 @@ mod tests {
             .unwrap()
             .replace("modes = [", "rest_run = true\nmodes = [");
         let case = Case::parse(&text).unwrap();
-        let rc = crate::radiation_case::from_case(&case).unwrap();
+        let rc = coupling::radiation_case::from_case(&case).unwrap();
         let jobs = rc.jobs();
         let (heave, bending) = (
             jobs.iter().find(|j| j.mode == "heave").unwrap(),
@@ -99,7 +99,7 @@ mod tests {
         check_rest_run(&rc, heave, &out).unwrap();
         check_rest_run(&rc, bending, &out).unwrap();
         let deeper = Case::parse(&text.replace("depth = 15.0", "depth = 16.0")).unwrap();
-        let deeper = crate::radiation_case::from_case(&deeper).unwrap();
+        let deeper = coupling::radiation_case::from_case(&deeper).unwrap();
         let job = deeper.jobs().into_iter().find(|j| j.mode == "2VB").unwrap();
         let e = check_rest_run(&deeper, &job, &out).unwrap_err().to_string();
         assert!(e.contains("tank.depth = 15"), "{e}");

@@ -5,11 +5,11 @@ use super::*;
 /// `hydroelastic run <case> --mode M --omega W --rest`: only the frequency's rest run
 /// (a parallel sweep runs these first).
 pub fn run_rest(case: &Case, mode: &str, omega: f64, out: &Path, quiet: bool) -> Result<()> {
-    let rc = crate::radiation_case::from_case(case)?;
+    let rc = coupling::radiation_case::from_case(case)?;
     if !rc.spec.rest_run {
         bail!("--rest: the case does not ask for rest runs (radiation.rest_run = true)");
     }
-    let job = crate::radiation_case::job(&rc, mode, omega)?;
+    let job = coupling::radiation_case::job(&rc, mode, omega)?;
     ensure_rest_run(&rc, &job, out, quiet)?;
     if !quiet {
         println!("{}: done", job.rest_folder());
@@ -30,8 +30,8 @@ pub fn run_one(
     rerun: bool,
     quiet: bool,
 ) -> Result<JobReport> {
-    let rc = crate::radiation_case::from_case(case)?;
-    let job = crate::radiation_case::job(&rc, mode, omega)?;
+    let rc = coupling::radiation_case::from_case(case)?;
+    let job = coupling::radiation_case::job(&rc, mode, omega)?;
     // read (and check against the hull) before the job runs, not after it
     let (reference, _) = load_reference(case, &rc, &wamit_modes_of(&rc))?;
     let finished =
@@ -107,7 +107,7 @@ pub fn sweep(
         quiet,
     } = options;
     let jobs = parallel.jobs;
-    let rc = crate::radiation_case::from_case(case)?;
+    let rc = coupling::radiation_case::from_case(case)?;
     let wm = wamit_modes_of(&rc);
     // read (and check against the hull) before any job runs, not after the last one
     let (reference, reference_label) = load_reference(case, &rc, &wm)?;

@@ -105,8 +105,8 @@ pub(super) fn decay_against_forced(
     forced_case.coupled = None;
     forced_case.reference = None;
     forced_case.radiation = Some(forced);
-    let rc = crate::radiation_case::from_case(&forced_case)?;
-    let job = crate::radiation_case::job(&rc, mode, omega)?;
+    let rc = coupling::radiation_case::from_case(&forced_case)?;
+    let job = coupling::radiation_case::job(&rc, mode, omega)?;
     let run = rc.run_for(&job)?;
     let r = run
         .force_modes

@@ -3,6 +3,8 @@
 //! reads the tables it needs and says which one is missing.
 
 mod errors;
+pub use errors::{Context, Result};
+pub(crate) use errors::{bail, case_error};
 mod fluid_case;
 mod hull;
 mod modes_spec;
@@ -11,7 +13,6 @@ mod set;
 
 use std::path::{Path, PathBuf};
 
-use errors::{Context, Result, bail, case_error};
 use serde::Deserialize;
 
 pub use fluid_case::{BlockSpec, FluidTables, ParticleFileSpec, RunSpec, TankSpec};

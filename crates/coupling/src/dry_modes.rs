@@ -2,7 +2,7 @@
 //! matrices and the hydrostatic restoring matrix, as reported by `hydroelastic modes`
 //! and used by the radiation and coupled runs.
 
-use anyhow::{Context, Result};
+use crate::case::{Context, Result, case_error};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -112,10 +112,8 @@ pub fn analyse(case: &Case) -> Result<CaseModes> {
     let hull = case.hull()?;
     let spec = case.modes()?;
     let water = case.water()?;
-    let model = BeamModel::new(hull.length, case.beam()?).map_err(anyhow::Error::from)?;
-    let dm = dry_modes(&model, spec.elastic, spec.normalisation)
-        .map_err(anyhow::Error::from)
-        .context("dry-mode analysis")?;
+    let model = BeamModel::new(hull.length, case.beam()?).map_err(|e| case_error!("{e}"))?;
+    let dm = dry_modes(&model, spec.elastic, spec.normalisation).context("dry-mode analysis")?;
     let l = hull.length;
     let fe: Vec<Mode> = dm.modes.iter().map(|d| d.mode.clone()).collect();
     let mut fitted = Vec::new();
