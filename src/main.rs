@@ -15,7 +15,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-use case::Case;
+use case::{Case, CaseKind};
 use cli::{BenchCase, Cli, Command, Overrides, RunArgs, Validation};
 
 /// Applies `--set`, `--backend` and `--force` to a loaded case.
@@ -157,10 +157,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Check { case } => {
             let mut case = Case::load(&case)?;
             apply_overrides(&mut case, &overrides)?;
-            if case.radiation.is_none() && case.coupled.is_some() {
-                commands::coupled::check(&case)?;
-            } else {
-                commands::radiation::check(&case)?;
+            match case.kind()? {
+                CaseKind::Radiation => commands::radiation::check(&case)?,
+                CaseKind::Coupled => commands::coupled::check(&case)?,
+                CaseKind::Fluid => commands::simulate::check(&case)?,
+                CaseKind::Modes => commands::modes::check(&case)?,
             }
         }
         Command::Validate { case } => match case {

@@ -1425,9 +1425,11 @@ fn every_shipped_reference_table_reads() {
 #[test]
 fn every_shipped_run_case_passes_check() {
     // a shipped case that `check` refuses cannot be run as shipped; the cases without a
-    // [radiation] or [coupled] table are inputs of `modes` and `simulate`
+    // [radiation] or [coupled] table are inputs of `modes` and `simulate`, and check
+    // says so
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let mut checked = Vec::new();
+    let mut others = Vec::new();
     for entry in std::fs::read_dir(root.join("cases")).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().and_then(|e| e.to_str()) != Some("toml") {
@@ -1435,9 +1437,6 @@ fn every_shipped_run_case_passes_check() {
         }
         let text = std::fs::read_to_string(&path).unwrap();
         let case: toml::Value = toml::from_str(&text).unwrap();
-        if case.get("radiation").is_none() && case.get("coupled").is_none() {
-            continue;
-        }
         let o = common::bin().arg("check").arg(&path).output().unwrap();
         let (out, err) = (
             String::from_utf8_lossy(&o.stdout),
@@ -1448,9 +1447,20 @@ fn every_shipped_run_case_passes_check() {
             "{}: {out}\n{err}",
             path.display()
         );
+        if case.get("radiation").is_none() && case.get("coupled").is_none() {
+            let kind = if case.get("fluid").is_some() {
+                "fluid-only case (`simulate`)"
+            } else {
+                "dry-modes case (`modes`)"
+            };
+            assert!(out.contains(kind), "{}: {out}", path.display());
+            others.push(path);
+            continue;
+        }
         checked.push((path, out.to_string()));
     }
     assert!(checked.len() >= 12, "only {} cases checked", checked.len());
+    assert!(others.len() >= 2, "{others:?}");
     // the paper's short tanks at 0.2 and 0.4 rad/s are run knowingly, and check says so
     // for each of the four modes at both
     let (_, paper) = checked

@@ -12,6 +12,37 @@ use coupling::dry_modes::{CaseModes, analyse};
 /// Grid points of `modes.csv`.
 const CSV_POINTS: usize = 241;
 
+/// `hydroelastic check` of a dry-modes case: the modes the beam gives, their natural
+/// frequencies and nodes.
+pub fn check(case: &Case) -> Result<()> {
+    let cm = analyse(case)?;
+    println!(
+        "dry-modes case (`modes`): {} modes of a {} m girder in {} elements",
+        cm.report.modes.len(),
+        cm.report.length,
+        cm.report.elements
+    );
+    for m in &cm.report.modes {
+        println!(
+            "{:<8} ω = {:>9.4} rad/s, nodes at {}",
+            m.name,
+            m.omega,
+            if m.nodes.is_empty() {
+                "none".to_string()
+            } else {
+                m.nodes
+                    .iter()
+                    .map(|x| format!("{x:.2}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+                    + " m"
+            }
+        );
+    }
+    println!("the case is consistent");
+    Ok(())
+}
+
 /// Runs the command: prints the table (or the JSON with `json`) and writes
 /// `modes.csv`, `modes.json`, `modes.png` and `modes.svg` into `out`.
 pub fn run(case: &Case, out: &Path, json: bool) -> Result<CaseModes> {

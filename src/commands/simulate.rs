@@ -8,7 +8,59 @@ use anyhow::Result;
 use crate::case::Case;
 use crate::runner::{RunPlan, Runner};
 use coupling::runner::crossed;
+use fluid_sph::cost::{RunEstimate, Space};
 use fluid_sph::{AtRest, Simulation};
+
+/// `hydroelastic check` of a fluid-only case: its particles as `simulate` would lay them
+/// out, the scheme's speed of sound, time step and steps over the run, the memory, and
+/// the run time at this machine's measured rate of the scheme.
+pub fn check(case: &Case) -> Result<()> {
+    let scheme = case.fluid()?;
+    let run = case.run()?;
+    let tables = case.fluid_tables();
+    if let Some(why) = case.memory_problem(tables.estimated_particles(scheme.dx)) {
+        anyhow::bail!("the case does not fit: {why}");
+    }
+    let setup = tables.setup(scheme, &case.base_dir())?;
+    let parts = &setup.particles;
+    let fluid = (0..parts.len())
+        .filter(|&i| parts.kind[i] == fluid_sph::Kind::Fluid)
+        .count();
+    let space = match setup.scheme.dimensions() {
+        fluid_sph::Dimensions::Two => Space::Plane,
+        fluid_sph::Dimensions::Three => Space::ThreeD,
+    };
+    let mut rates = crate::commands::radiation::Rates::new(&setup.scheme);
+    let e = RunEstimate::new(
+        &setup.scheme,
+        setup.water_depth,
+        parts.len(),
+        run.duration,
+        rates.of(space).as_ref(),
+    );
+    println!(
+        "fluid-only case (`simulate`), {}: {} particles ({fluid} fluid, {} boundary), water {:.3} m deep",
+        space.describe(),
+        parts.len(),
+        parts.len() - fluid,
+        setup.water_depth
+    );
+    println!(
+        "c0 {:.2} m/s, dt {:.3e} s, {:.0} steps over {} s, memory {:.1}M, est. time {}",
+        e.c0,
+        e.dt,
+        e.steps,
+        run.duration,
+        e.memory / 1e6,
+        e.seconds
+            .map_or("unknown".into(), crate::progress::human_duration)
+    );
+    for line in rates.describe() {
+        println!("{line}");
+    }
+    println!("the case is consistent");
+    Ok(())
+}
 
 /// Runs the case into `out`.
 pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<()> {

@@ -85,6 +85,33 @@ pub struct Case {
     pub settings: Vec<Setting>,
 }
 
+/// What a case file describes, decided once from its tables ([`Case::kind`]): what
+/// `check` checks and which commands run it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CaseKind {
+    /// `[radiation]`: a sweep of forced jobs (`sweep`, `run`).
+    Radiation,
+    /// `[coupled]`: a two-way coupled run (`couple`).
+    Coupled,
+    /// `[fluid]` with `[tank]`, `[[blocks]]` or `[particles]` and no body: a fluid-only
+    /// run (`simulate`).
+    Fluid,
+    /// `[hull]` and `[beam]` without a fluid: the dry modes alone (`modes`).
+    Modes,
+}
+
+impl CaseKind {
+    /// The commands that run a case of this kind.
+    pub fn commands(self) -> &'static str {
+        match self {
+            CaseKind::Radiation => "`sweep` and `run`",
+            CaseKind::Coupled => "`couple`",
+            CaseKind::Fluid => "`simulate`",
+            CaseKind::Modes => "`modes`",
+        }
+    }
+}
+
 impl Case {
     /// Reads and parses a case file; unknown or misspelt keys and wrong types are
     /// reported with the key and its line.
@@ -102,6 +129,30 @@ impl Case {
         let mut case: Case = toml::from_str(text).map_err(|e| case_error!("{e}"))?;
         case.source = text.to_string();
         Ok(case)
+    }
+
+    /// The kind of case its tables make it; a case with both `[radiation]` and
+    /// `[coupled]`, or with none of the tables a command runs, is refused naming them.
+    pub fn kind(&self) -> Result<CaseKind> {
+        let geometry = self.tank.is_some() || !self.blocks.is_empty() || self.particles.is_some();
+        match (self.radiation.is_some(), self.coupled.is_some()) {
+            (true, true) => bail!(
+                "the case has both [radiation] and [coupled]: a case is either a sweep of \
+                 forced jobs or a coupled run; put them in two files"
+            ),
+            (true, false) => Ok(CaseKind::Radiation),
+            (false, true) => Ok(CaseKind::Coupled),
+            (false, false) if self.fluid.is_some() && geometry => Ok(CaseKind::Fluid),
+            (false, false) if self.fluid.is_some() => bail!(
+                "the case has a [fluid] table but nothing to run it on: a fluid-only case \
+                 needs [tank], [[blocks]] or [particles]; a body needs [radiation] or [coupled]"
+            ),
+            (false, false) if self.hull.is_some() && self.beam.is_some() => Ok(CaseKind::Modes),
+            (false, false) => bail!(
+                "the case has none of [radiation], [coupled], [fluid] with a [tank], or \
+                 [hull] with a [beam]: nothing to check or run"
+            ),
+        }
     }
 
     /// A short name for output folders: the file stem, or "case".
@@ -220,4 +271,37 @@ pub fn memory_problem(particles: f64, force: bool) -> Option<String> {
     Some(format!(
         "{why}: fluid.dx sets the particle count (a larger dx or a smaller domain fits), or --force runs it anyway"
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The kind follows the tables; a case with both a sweep and a coupled run, a fluid
+    /// with nothing to run on, or no table a command runs is refused, naming the
+    /// tables.
+    #[test]
+    fn a_case_is_of_the_kind_its_tables_make_it() {
+        let kind = |text: &str| Case::parse(text).unwrap().kind();
+        let hull = "[hull]\nlength = 10.0\nbreadth = 2.0\ndepth = 2.0\ndraft = 1.0\n";
+        let beam = "[beam]\nbending_stiffness = 1e9\nmass_per_length = 2000.0\n";
+        assert_eq!(kind(&format!("{hull}{beam}")).unwrap(), CaseKind::Modes);
+        let tank = "[fluid]\ndx = 0.1\n[run]\nduration = 1.0\n[[blocks]]\nmin = [0.0, 0.0, 0.0]\nmax = [1.0, 0.1, 0.5]\n";
+        assert_eq!(kind(tank).unwrap(), CaseKind::Fluid);
+        let default = include_str!("../../../../cases/default.toml");
+        assert_eq!(kind(default).unwrap(), CaseKind::Radiation);
+        let e = kind("[fluid]\ndx = 0.1\n").unwrap_err().to_string();
+        assert!(e.contains("[tank], [[blocks]] or [particles]"), "{e}");
+        let e = kind(&format!("{hull}\n")).unwrap_err().to_string();
+        assert!(e.contains("[hull] with a [beam]"), "{e}");
+        let coupled = include_str!("../../../../cases/heave-decay.toml");
+        assert_eq!(kind(coupled).unwrap(), CaseKind::Coupled);
+        let both = coupled.replace(
+            "[coupled]",
+            "[radiation]\nmodes = [\"heave\"]\nfrequencies = [1.0]\namplitude = 0.1\n\
+             [radiation.tank]\ndepth = 8.0\n\n[coupled]",
+        );
+        let e = kind(&both).unwrap_err().to_string();
+        assert!(e.contains("both [radiation] and [coupled]"), "{e}");
+    }
 }
