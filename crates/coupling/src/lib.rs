@@ -11,6 +11,7 @@ pub mod case;
 pub mod consistency;
 pub mod convergence;
 pub mod coupled;
+pub mod coupled_run;
 pub mod dataset;
 pub mod decay_check;
 pub mod dispersion;
