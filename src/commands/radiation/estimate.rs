@@ -8,7 +8,13 @@ use fluid_sph::cost::{MeasuredRate, Space};
 
 /// Wall-clock time spent measuring a rate: long enough for a few steps of the 3-D
 /// calibration tank at h = 2 dx on one thread, short against a `check`.
+#[cfg(not(test))]
 pub(crate) const CALIBRATION_TIME: Duration = Duration::from_millis(300);
+/// In the binary's unit tests (the case-mutation property test checks 64 cases) the
+/// calibration takes its five steps only: the solver's paths are run, the rate is not
+/// what is tested.
+#[cfg(test)]
+pub(crate) const CALIBRATION_TIME: Duration = Duration::ZERO;
 
 /// The measured rates of one scheme, by space, each measured when first asked for; a
 /// space whose still tank did not run (a scheme that goes unstable at rest) has none,
