@@ -126,6 +126,24 @@ fn gpu_pair_terms_equal_the_cpu_ones() {
     rates_agree(db.setup(antuono), 200, "dam-break slab, Antuono diffusion");
     let tank = HydrostaticTank::adami(0.1);
     rates_agree(tank.setup(tank.scheme()), 50, "still tank in native 2-D");
+    // Antuono's diffusion across a symmetry plane: a density that rises towards the
+    // plane has gradients of opposite x sign in the fluid and in its mirror image, so
+    // the mirrored rows must flip the gradient as they flip the velocity
+    let mut antuono = tank.scheme();
+    antuono.density_diffusion = fluid_sph::DensityDiffusion::Antuono;
+    let mut half = tank.setup(antuono);
+    let mid = 0.5 * tank.width;
+    halve_at(&mut half, mid);
+    for i in 0..half.particles.len() {
+        if half.particles.kind[i].is_fluid() {
+            half.particles.rho[i] += 2.0 * (1.0 - (half.particles.pos[i][0] - mid) / mid);
+        }
+    }
+    rates_agree(
+        half,
+        0,
+        "still tank in native 2-D, Antuono diffusion, half with a mirror at x = const",
+    );
 }
 
 #[test]
