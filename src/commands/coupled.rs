@@ -72,6 +72,9 @@ pub fn check(case: &Case) -> Result<()> {
     for line in rates.describe() {
         println!("{line}");
     }
+    if let Some(w) = p.scheme.fixed_step_warning(l.depth) {
+        println!("{w}");
+    }
     println!("{:<8} {:>12} {:>12} {:>10}", "mode", "m_r", "k_r", "ω_dry");
     for (r, m) in p.st.modes.iter().enumerate() {
         let state = &p.spec.modes[&m.name];

@@ -58,6 +58,9 @@ pub fn check(case: &Case) -> Result<()> {
     for line in rates.describe() {
         println!("{line}");
     }
+    if let Some(w) = setup.scheme.fixed_step_warning(setup.water_depth) {
+        println!("{w}");
+    }
     println!("the case is consistent");
     Ok(())
 }

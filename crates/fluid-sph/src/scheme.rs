@@ -400,6 +400,23 @@ impl SchemeSpec {
         (self.laminar_viscosity > 0.0).then(|| 0.125 * h * h / self.laminar_viscosity)
     }
 
+    /// A warning where `fixed_dt` is longer than the variable step the scheme would
+    /// take at rest (eq. 13: CFL · h / c₀) in water `depth` deep, naming the key and
+    /// both steps: an explicit step past the acoustic limit makes the run unstable.
+    pub fn fixed_step_warning(&self, depth: f64) -> Option<String> {
+        let dt = self.fixed_dt?;
+        let c0 = self.speed_of_sound(depth);
+        let cfl_step = self.cfl * self.h_coefficient * self.dx / c0;
+        (dt > cfl_step).then(|| {
+            format!(
+                "warning: fluid.fixed_dt = {dt:e} s is {:.1} × the step the scheme takes at rest \
+                 ({cfl_step:.3e} s: fluid.cfl = {} · h / c0, c0 = {c0:.1} m/s): the run may go unstable",
+                dt / cfl_step,
+                self.cfl
+            )
+        })
+    }
+
     /// Speed of sound for water of the given depth (the deepest of the case).
     pub fn speed_of_sound(&self, depth: f64) -> f64 {
         let mut c = self
@@ -445,5 +462,27 @@ impl Constants {
             particle_mass: spec.density * spec.dimensions().lattice_volume(spec.dx),
             eta2: 0.01 * h * h,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fixed step past the one the scheme would take at rest is warned of, naming
+    /// the key; one within it, or the variable step, is not.
+    #[test]
+    fn a_fixed_step_past_the_cfl_step_is_warned_of() {
+        let mut s = SchemeSpec::with_dx(0.1);
+        assert_eq!(s.fixed_step_warning(1.0), None);
+        // CFL 0.2 · 0.13 m / (10 √9.81 m/s) = 8.301e-4 s
+        s.fixed_dt = Some(5e-4);
+        assert_eq!(s.fixed_step_warning(1.0), None);
+        s.fixed_dt = Some(1.0);
+        let w = s.fixed_step_warning(1.0).expect("a warning");
+        assert!(
+            w.contains("fluid.fixed_dt = 1e0 s") && w.contains("8.301e-4"),
+            "{w}"
+        );
     }
 }

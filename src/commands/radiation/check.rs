@@ -154,9 +154,11 @@ pub fn check(case: &Case) -> Result<()> {
     );
     let mut problems = Vec::new();
     let mut rates = Rates::new(&rc.scheme);
+    let mut deepest = 0.0f64;
     for job in rc.jobs() {
         let run = rc.run_for(&job)?;
         let l = &run.layout;
+        deepest = deepest.max(l.depth);
         let (nf, nw, nb) = l.particle_counts();
         let n = nf + nw + nb;
         let e = RunEstimate::new(
@@ -212,6 +214,9 @@ pub fn check(case: &Case) -> Result<()> {
     }
     for line in rates.describe() {
         println!("{line}");
+    }
+    if let Some(w) = rc.scheme.fixed_step_warning(deepest) {
+        println!("{w}");
     }
     println!(
         "{}",
