@@ -5,7 +5,7 @@ use std::path::Path;
 
 use anyhow::Result;
 
-use crate::case::Case;
+use crate::case::{Case, FluidTables, RunSpec};
 use crate::runner::{RunPlan, Runner};
 use coupling::runner::crossed;
 use fluid_sph::cost::{RunEstimate, Space};
@@ -15,17 +15,9 @@ use fluid_sph::{AtRest, Simulation};
 /// out, the scheme's speed of sound, time step and steps over the run, the memory, and
 /// the run time at this machine's measured rate of the scheme.
 pub fn check(case: &Case) -> Result<()> {
-    let scheme = case.fluid()?;
-    let run = case.run()?;
-    let tables = case.fluid_tables();
-    if let Some(why) = case.memory_problem(tables.estimated_particles(scheme.dx)) {
-        anyhow::bail!("the case does not fit: {why}");
-    }
-    let setup = tables.setup(scheme, &case.base_dir())?;
+    let (run, _, setup) = set_up(case)?;
     let parts = &setup.particles;
-    let fluid = (0..parts.len())
-        .filter(|&i| parts.kind[i] == fluid_sph::Kind::Fluid)
-        .count();
+    let fluid = parts.count(fluid_sph::Kind::Fluid);
     let space = match setup.scheme.dimensions() {
         fluid_sph::Dimensions::Two => Space::Plane,
         fluid_sph::Dimensions::Three => Space::ThreeD,
@@ -65,8 +57,9 @@ pub fn check(case: &Case) -> Result<()> {
     Ok(())
 }
 
-/// Runs the case into `out`.
-pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<()> {
+/// The case's `[run]`, its fluid tables and the solver set-up they make, refused first
+/// where its particles would not fit in the machine's memory.
+fn set_up(case: &Case) -> Result<(RunSpec, FluidTables, fluid_sph::Setup)> {
     let scheme = case.fluid()?;
     let run = case.run()?.clone();
     let tables = case.fluid_tables();
@@ -74,6 +67,12 @@ pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<()> {
         anyhow::bail!("the case does not fit: {why}");
     }
     let setup = tables.setup(scheme, &case.base_dir())?;
+    Ok((run, tables, setup))
+}
+
+/// Runs the case into `out`.
+pub fn run(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<()> {
+    let (run, tables, setup) = set_up(case)?;
     let mut sim = Simulation::new(setup).map_err(anyhow::Error::from)?;
     let mut driver = AtRest(0);
     let mut header = vec!["time".to_string()];

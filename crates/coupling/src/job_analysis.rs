@@ -10,14 +10,9 @@ use crate::fourier::ANALYSIS_REVISION;
 use crate::geometry::BoxHull;
 use crate::job_record::{JobReport, force_column, history_from_table, job_dir, wave_readings};
 use crate::numeric_csv::NumericCsv;
-use crate::provenance::SchemeRecord;
+use crate::provenance::{SchemeRecord, record_error};
 use crate::radiation::{ForceHistory, Job, RadiationRun};
 use crate::radiation_case::RadiationCase;
-
-/// A record that does not serialise (it always does: numbers and strings).
-fn record_error(e: serde_json::Error) -> CouplingError {
-    CouplingError::Io(format!("the job's record: {e}"))
-}
 
 /// What a job's simulation reports to its analysis.
 pub struct Simulated {

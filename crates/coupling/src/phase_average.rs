@@ -258,6 +258,12 @@ impl PhaseAverage {
 pub const STATE: &str = "phase_average.json";
 
 impl PhaseAverage {
+    /// An empty average of `run`'s job, from the start of its motion, one phase set a
+    /// period.
+    pub fn of_run(spec: &PhaseAverageSpec, run: &crate::radiation::RadiationRun) -> Self {
+        Self::new(spec, &run.layout, run.motion.start, run.job.period())
+    }
+
     /// The average a run in `dir` goes on with: with `resume`, the sums kept in its
     /// [`STATE`] file (refused where they were taken on another grid or with other
     /// phases than `spec` now gives), else `fresh`.

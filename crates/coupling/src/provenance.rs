@@ -78,7 +78,8 @@ impl std::fmt::Display for Change {
     }
 }
 
-fn record_error(e: serde_json::Error) -> CouplingError {
+/// A record that does not serialise (it always does: numbers and strings).
+pub(crate) fn record_error(e: serde_json::Error) -> CouplingError {
     CouplingError::Io(format!("the job's record: {e}"))
 }
 

@@ -53,7 +53,6 @@ impl RadiationCase {
     }
 }
 
-/// Radiation cases for the library's tests.
 /// Assembles the case's radiation case; fails naming the missing or bad table.
 pub fn from_case(case: &Case) -> Result<RadiationCase, CouplingError> {
     let spec = case.radiation.clone().context(
@@ -116,6 +115,7 @@ pub fn job(rc: &RadiationCase, mode: &str, omega: f64) -> Result<Job, CouplingEr
     Ok(rc.spec.job(mode, omega))
 }
 
+/// Radiation cases for the library's tests.
 #[cfg(test)]
 pub(crate) mod test_cases {
     use super::*;

@@ -101,7 +101,7 @@ impl<'a> JobSimulation<'a> {
         let runner = Runner::new(dir, plan, &series, &mut sim, &mut driver, resume)?;
         let phase_average = match &rc.spec.phase_average {
             Some(spec) => {
-                let fresh = PhaseAverage::new(spec, &run.layout, run.motion.start, period);
+                let fresh = PhaseAverage::of_run(spec, run);
                 Some(PhaseAverage::resume_or(fresh, dir, resume)?)
             }
             None => None,

@@ -162,7 +162,7 @@ impl RunEstimate {
         let viscous = scheme.viscous_time_step_limit(h).unwrap_or(f64::MAX);
         let dt = scheme
             .fixed_dt
-            .unwrap_or((scheme.cfl * h / (c0 * 1.03)).min(viscous));
+            .unwrap_or((scheme.rest_time_step(depth) / 1.03).min(viscous));
         let steps = duration / dt;
         Self {
             c0,

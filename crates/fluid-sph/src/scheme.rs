@@ -400,13 +400,19 @@ impl SchemeSpec {
         (self.laminar_viscosity > 0.0).then(|| 0.125 * h * h / self.laminar_viscosity)
     }
 
-    /// A warning where `fixed_dt` is longer than the variable step the scheme would
-    /// take at rest (eq. 13: CFL · h / c₀) in water `depth` deep, naming the key and
-    /// both steps: an explicit step past the acoustic limit makes the run unstable.
+    /// The variable step the scheme takes at rest in water `depth` deep: eq. 13's
+    /// acoustic limit, CFL · h / c₀.
+    pub fn rest_time_step(&self, depth: f64) -> f64 {
+        self.cfl * self.h_coefficient * self.dx / self.speed_of_sound(depth)
+    }
+
+    /// A warning where `fixed_dt` is longer than [`Self::rest_time_step`], naming the
+    /// key and both steps: an explicit step past the acoustic limit makes the run
+    /// unstable.
     pub fn fixed_step_warning(&self, depth: f64) -> Option<String> {
         let dt = self.fixed_dt?;
         let c0 = self.speed_of_sound(depth);
-        let cfl_step = self.cfl * self.h_coefficient * self.dx / c0;
+        let cfl_step = self.rest_time_step(depth);
         (dt > cfl_step).then(|| {
             format!(
                 "warning: fluid.fixed_dt = {dt:e} s is {:.1} × the step the scheme takes at rest \

@@ -194,8 +194,7 @@ pub fn check(case: &Case) -> Result<()> {
             println!("  warning: {w}");
         }
         if let Some(spec) = &rc.spec.phase_average {
-            let pa =
-                coupling::phase_average::PhaseAverage::new(spec, l, run.motion.start, job.period());
+            let pa = coupling::phase_average::PhaseAverage::of_run(spec, &run);
             println!(
                 "  phase average: {} phases, {} × {} nodes {:.4} m apart, about {:.0} samples a phase over the steady window",
                 pa.phases,

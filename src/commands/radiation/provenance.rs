@@ -57,7 +57,7 @@ pub(super) fn reanalyse_job(rc: &RadiationCase, job: &Job, out: &Path) -> Result
         && dir.join(coupling::phase_average::STATE).exists()
     {
         use coupling::phase_average::PhaseAverage;
-        let fresh = PhaseAverage::new(spec, &run.layout, run.motion.start, job.period());
+        let fresh = PhaseAverage::of_run(spec, &run);
         let pa = PhaseAverage::resume_or(fresh, &dir, true)?;
         crate::commands::phase_average::write_outputs(&pa, &run.layout, &dir)?;
     }
